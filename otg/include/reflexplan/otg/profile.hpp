@@ -1,0 +1,66 @@
+#pragma once
+/// @file
+/// One DOF's motion: a start state and a short sequence of constant-jerk segments.
+
+#include <array>
+#include <cstddef>
+
+namespace reflexplan::otg {
+
+/// State of motion of one DOF (seed: one row of M_i): position, velocity, acceleration.
+struct State {
+  double position = 0.0;
+  double velocity = 0.0;
+  double acceleration = 0.0;
+};
+
+/// The state after applying constant jerk `jerk` for `duration` seconds from `s` (exact cubic).
+inline State integrate(const State& s, double jerk, double duration) {
+  const double t = duration;
+  return {s.position + t * (s.velocity + t * (s.acceleration / 2.0 + t * jerk / 6.0)),
+          s.velocity + t * (s.acceleration + t * jerk / 2.0), s.acceleration + t * jerk};
+}
+
+/// A time interval [begin, end] in seconds.
+struct Interval {
+  double begin = 0.0;
+  double end = 0.0;
+};
+
+/// Constant jerk (m/s³ or rad/s³) applied for a duration (s).
+struct Segment {
+  double duration = 0.0;
+  double jerk = 0.0;
+};
+
+/// The extreme value of the position over a profile and when it is attained.
+struct PositionExtrema {
+  double min = 0.0;
+  double max = 0.0;
+  double t_min = 0.0;  ///< time of the minimum (s from the profile's start)
+  double t_max = 0.0;  ///< time of the maximum
+};
+
+/// A per-DOF profile: `count` constant-jerk segments applied one after another from `start`.
+/// Time-optimal profiles have at most 2 recovery (Variant B) segments plus 7; blended
+/// time-synchronized profiles may have more, hence the headroom.
+struct Profile {
+  static constexpr std::size_t kMaxSegments = 24;
+
+  State start;
+  std::array<Segment, kMaxSegments> segments{};
+  std::size_t count = 0;
+
+  /// Sum of the segment durations (s).
+  double duration() const;
+  /// Appends a segment; segments of zero duration are dropped. Returns false when full.
+  bool push(double duration, double jerk);
+  /// State at time t (s from the start); beyond the end, the motion continues with zero jerk.
+  State at_time(double t, double* jerk = nullptr) const;
+  /// The state at the end of the last segment.
+  State end() const;
+  /// Exact position extrema over [0, duration()] (from the roots of the velocity per segment).
+  PositionExtrema position_extrema() const;
+};
+
+}  // namespace reflexplan::otg

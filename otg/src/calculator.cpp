@@ -1,0 +1,231 @@
+#include "reflexplan/otg/calculator.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "dof_solver.hpp"
+
+namespace reflexplan::otg {
+
+namespace {
+
+using detail::DofLimits;
+
+DofLimits limits_of(const Input& in, std::size_t i) {
+  return {in.max_velocity[i], in.min_velocity_of(i), in.max_acceleration[i], in.min_acceleration_of(i),
+          in.max_jerk[i]};
+}
+
+State state_of(const Input& in, std::size_t i) {
+  return {in.current_position[i], in.current_velocity[i], in.current_acceleration[i]};
+}
+
+// A disabled DOF keeps its acceleration: one zero-jerk segment over the whole duration.
+void hold_acceleration(const State& s, double duration, Profile& p) {
+  p.start = s;
+  p.count = 0;
+  p.push(duration, 0.0);
+}
+
+void set_reason(std::string* reason, const char* what, std::size_t dof) {
+  if (reason) *reason = std::string(what) + " (DOF " + std::to_string(dof) + ")";
+}
+
+// Phase synchronization (seed ch. 6): when the position difference, current velocity and
+// acceleration and target velocity are collinear, all DOFs move along one straight line with one
+// profile shape. The 1-D problem along the line uses, per direction, the tightest of the DOFs'
+// limits scaled to the line, so no DOF's limits are broken (the seed's choice of a reference DOF
+// could break them). Returns false when the conditions do not hold.
+bool phase_synchronize(const Input& in, Trajectory& traj) {
+  const std::size_t n = in.dofs();
+  const bool velocity_interface = in.control_interface == ControlInterface::velocity;
+  // Direction: the largest of the candidate vectors.
+  double dir[kMaxDofs] = {};
+  auto norm_of = [&](auto&& component) {
+    double s = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (in.enabled[i]) s += component(i) * component(i);
+    }
+    return std::sqrt(s);
+  };
+  auto dp = [&](std::size_t i) { return velocity_interface ? 0.0 : in.target_position[i] - in.current_position[i]; };
+  auto dv = [&](std::size_t i) { return in.target_velocity[i] - in.current_velocity[i]; };
+  auto v0 = [&](std::size_t i) { return in.current_velocity[i]; };
+  auto a0 = [&](std::size_t i) { return in.current_acceleration[i]; };
+  auto vf = [&](std::size_t i) { return in.target_velocity[i]; };
+  double best = 0.0;
+  int which = -1;
+  const double norms[5] = {norm_of(dp), norm_of(dv), norm_of(v0), norm_of(a0), norm_of(vf)};
+  for (int k = 0; k < 5; ++k) {
+    if (norms[k] > best) {
+      best = norms[k];
+      which = k;
+    }
+  }
+  if (which < 0 || best == 0.0) return false;  // nothing moves: time synchronization handles it
+  for (std::size_t i = 0; i < n; ++i) {
+    const double c = which == 0 ? dp(i) : which == 1 ? dv(i) : which == 2 ? v0(i) : which == 3 ? a0(i) : vf(i);
+    dir[i] = in.enabled[i] ? c / best : 0.0;
+  }
+  // Each vector must be a multiple of dir: x = λ dir. λ = x·dir; residual must vanish.
+  auto project = [&](auto&& component, double& lambda) {
+    lambda = 0.0;
+    double scale = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!in.enabled[i]) continue;
+      lambda += component(i) * dir[i];
+      scale = std::max(scale, std::abs(component(i)));
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!in.enabled[i]) continue;
+      if (std::abs(component(i) - lambda * dir[i]) > 1e-12 * std::max(1.0, scale)) return false;
+    }
+    return true;
+  };
+  double s_dp = 0, s_v0 = 0, s_a0 = 0, s_vf = 0;
+  if (!project(dp, s_dp) || !project(v0, s_v0) || !project(a0, s_a0) || !project(vf, s_vf)) return false;
+
+  DofLimits line{INFINITY, -INFINITY, INFINITY, -INFINITY, INFINITY};
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!in.enabled[i] || dir[i] == 0.0) continue;
+    const DofLimits l = limits_of(in, i);
+    const double u = dir[i];
+    const double inv = 1.0 / std::abs(u);
+    const double vmax = u > 0 ? l.vmax * inv : -l.vmin * inv;
+    const double vmin = u > 0 ? l.vmin * inv : -l.vmax * inv;
+    const double amax = u > 0 ? l.amax * inv : -l.amin * inv;
+    const double amin = u > 0 ? l.amin * inv : -l.amax * inv;
+    line.vmax = std::min(line.vmax, vmax);
+    line.vmin = std::max(line.vmin, vmin);
+    line.amax = std::min(line.amax, amax);
+    line.amin = std::max(line.amin, amin);
+    line.jerk = std::min(line.jerk, l.jerk * inv);
+  }
+  if (s_vf > line.vmax || s_vf < line.vmin) return false;
+
+  Profile line_profile;
+  const State s0{0.0, s_v0, s_a0};
+  bool ok = false;
+  if (velocity_interface) {
+    ok = detail::time_optimal_velocity(s0, s_vf, line, line_profile);
+    if (ok && in.minimum_duration && *in.minimum_duration > line_profile.duration()) {
+      ok = detail::fixed_time_velocity(s0, s_vf, line, *in.minimum_duration, line_profile);
+    }
+  } else {
+    BlockedIntervals blocked;
+    ok = detail::time_optimal_position(s0, s_dp, s_vf, line, line_profile, blocked);
+    if (ok && in.minimum_duration && *in.minimum_duration > line_profile.duration()) {
+      double t = *in.minimum_duration;
+      for (std::size_t k = 0; k < blocked.count; ++k) {
+        if (blocked.blocks(t)) t = blocked.intervals[k].end;
+      }
+      ok = detail::fixed_time_position(s0, s_dp, s_vf, line, t, line_profile);
+    }
+  }
+  if (!ok) return false;
+  traj.duration = line_profile.duration();
+  for (std::size_t i = 0; i < n; ++i) {
+    Profile& p = traj.profiles[i];
+    if (!in.enabled[i]) continue;
+    p.start = state_of(in, i);
+    p.count = line_profile.count;
+    for (std::size_t k = 0; k < line_profile.count; ++k) {
+      p.segments[k] = {line_profile.segments[k].duration, line_profile.segments[k].jerk * dir[i]};
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+Result calculate(const Input& in, Trajectory& traj, std::string* reason) {
+  const std::string problem = validate(in);
+  if (!problem.empty()) {
+    if (reason) *reason = problem;
+    return in.dofs() > kMaxDofs ? Result::error_too_many_dofs : Result::error_invalid_input;
+  }
+  const std::size_t n = in.dofs();
+  if (traj.dofs() != n) traj = Trajectory(n);
+  const bool velocity_interface = in.control_interface == ControlInterface::velocity;
+
+  // Step 1: every enabled DOF's time-optimal profile, minimum duration and blocked intervals.
+  double t_sync = in.minimum_duration.value_or(0.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    traj.blocked_intervals[i] = {};
+    traj.min_durations[i] = 0.0;
+    if (!in.enabled[i]) continue;
+    const State s = state_of(in, i);
+    const DofLimits l = limits_of(in, i);
+    const bool ok = velocity_interface
+                        ? detail::time_optimal_velocity(s, in.target_velocity[i], l, traj.profiles[i])
+                        : detail::time_optimal_position(s, in.target_position[i], in.target_velocity[i], l,
+                                                        traj.profiles[i], traj.blocked_intervals[i]);
+    if (!ok) {
+      set_reason(reason, "no valid time-optimal profile", i);
+      return Result::error_no_solution;
+    }
+    traj.min_durations[i] = traj.profiles[i].duration();
+    t_sync = std::max(t_sync, traj.min_durations[i]);
+  }
+
+  if (in.synchronization == Synchronization::none) {
+    traj.duration = t_sync;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!in.enabled[i]) hold_acceleration(state_of(in, i), t_sync, traj.profiles[i]);
+    }
+    return Result::working;
+  }
+
+  // The synchronization time: the smallest duration >= every minimum that no DOF blocks.
+  for (bool moved = true; moved;) {
+    moved = false;
+    for (std::size_t i = 0; i < n; ++i) {
+      const BlockedIntervals& b = traj.blocked_intervals[i];
+      for (std::size_t k = 0; k < b.count; ++k) {
+        if (t_sync > b.intervals[k].begin && t_sync < b.intervals[k].end) {
+          t_sync = b.intervals[k].end;
+          moved = true;
+        }
+      }
+    }
+  }
+
+  if (in.synchronization == Synchronization::phase && phase_synchronize(in, traj)) {
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!in.enabled[i]) hold_acceleration(state_of(in, i), traj.duration, traj.profiles[i]);
+    }
+    return Result::working;
+  }
+
+  // Step 2: every DOF that is faster than t_sync is slowed down to reach its target exactly then.
+  traj.duration = t_sync;
+  for (std::size_t i = 0; i < n; ++i) {
+    const State s = state_of(in, i);
+    if (!in.enabled[i]) {
+      hold_acceleration(s, t_sync, traj.profiles[i]);
+      continue;
+    }
+    if (traj.min_durations[i] == t_sync) continue;
+    const DofLimits l = limits_of(in, i);
+    const bool ok = velocity_interface
+                        ? detail::fixed_time_velocity(s, in.target_velocity[i], l, t_sync, traj.profiles[i])
+                        : detail::fixed_time_position(s, in.target_position[i], in.target_velocity[i], l, t_sync,
+                                                      traj.profiles[i]);
+    if (!ok) {
+      set_reason(reason, "no profile of the synchronized duration", i);
+      return Result::error_synchronization;
+    }
+  }
+  return Result::working;
+}
+
+Trajectory calculate(const Input& input) {
+  Trajectory t(input.dofs());
+  std::string reason;
+  const Result r = calculate(input, t, &reason);
+  if (is_error(r)) throw std::runtime_error(std::string(to_string(r)) + ": " + reason);
+  return t;
+}
+
+}  // namespace reflexplan::otg

@@ -1,0 +1,853 @@
+// The single-DOF mathematics (seed ch. 4, 5 and appendix A).
+//
+// Method: enumerate the finite set of profile families, solve each family's equations by safeguarded
+// root finding on one parameter, keep the valid solutions, take the fastest (Step 1); the remaining
+// valid solutions bound the blocked intervals. Step 2 (a given duration) searches one-parameter
+// families whose members all take exactly that duration and blends two members when no single
+// family member hits the target: with linear dynamics and convex limits, a convex combination of
+// two valid jerk functions is valid and reaches the convex combination of their end states.
+//
+// Families are written for the "up" direction only (the first jerk arc is positive); the "down"
+// direction is the same problem mirrored (positions, velocities, accelerations and limits negated).
+
+#include "dof_solver.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+namespace reflexplan::otg::detail {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// ---------------------------------------------------------------------------------------------
+// Tolerances. Limits are checked to 1e-9 relative, final states as the issue demands.
+
+double limit_tolerance(double limit) { return 1e-9 * std::max(1.0, std::abs(limit)); }
+
+// ---------------------------------------------------------------------------------------------
+// Mirroring.
+
+DofLimits mirrored(const DofLimits& l, double d) {
+  return d > 0 ? l : DofLimits{-l.vmin, -l.vmax, -l.amin, -l.amax, l.jerk};
+}
+
+State mirrored(const State& s, double d) { return {d * s.position, d * s.velocity, d * s.acceleration}; }
+
+void mirror_jerks(Profile& p, double d) {
+  if (d > 0) return;
+  for (std::size_t k = 0; k < p.count; ++k) p.segments[k].jerk = -p.segments[k].jerk;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Safeguarded root finding (seed appendix A): bracket sign changes on a grid, then Anderson–Björck
+// regula falsi with bisection steps, bounded iteration count. Local minima of |f| without a sign
+// change are searched for touching or close double roots.
+
+template <class F>
+double refine_root(F& f, double a, double b, double fa, double fb) {
+  if (fa == 0.0) return a;
+  if (fb == 0.0) return b;
+  int side = 0;
+  for (int it = 0; it < 200; ++it) {
+    const double width = b - a;
+    if (!(std::abs(width) > 4.0 * std::numeric_limits<double>::epsilon() * std::max(std::abs(a), std::abs(b))) ||
+        std::abs(width) < 1e-300) {
+      break;
+    }
+    double c = (a * fb - b * fa) / (fb - fa);
+    // Fall back to bisection when the secant step leaves the bracket's inner part.
+    if (!(c > std::min(a, b) && c < std::max(a, b)) || it % 4 == 3) c = 0.5 * (a + b);
+    const double fc = f(c);
+    if (std::isnan(fc)) {
+      // NaN inside a bracket: shrink towards the finite end with bisection.
+      const double m = 0.5 * (a + b);
+      const double fm = f(m);
+      if (std::isnan(fm)) return std::abs(fa) < std::abs(fb) ? a : b;
+      if ((fm > 0) == (fa > 0)) {
+        a = m;
+        fa = fm;
+      } else {
+        b = m;
+        fb = fm;
+      }
+      continue;
+    }
+    if (fc == 0.0) return c;
+    if ((fc > 0) == (fb > 0)) {
+      // c replaces b; keep a, with the Anderson–Björck weight when a is kept twice.
+      if (side == -1) {
+        const double m = 1.0 - fc / fb;
+        fa *= m > 0 ? m : 0.5;
+      }
+      b = c;
+      fb = fc;
+      side = -1;
+    } else {
+      if (side == +1) {
+        const double m = 1.0 - fc / fa;
+        fb *= m > 0 ? m : 0.5;
+      }
+      a = c;
+      fa = fc;
+      side = +1;
+    }
+  }
+  return std::abs(fa) < std::abs(fb) ? a : b;
+}
+
+// Golden-section search for the minimum of |f| on [a, b]; returns the argument.
+template <class F>
+double minimize_abs(F& f, double a, double b) {
+  const double g = 0.6180339887498949;
+  double c = b - g * (b - a), d = a + g * (b - a);
+  double fc = std::abs(f(c)), fd = std::abs(f(d));
+  for (int it = 0; it < 60; ++it) {
+    if (!(fc < fd)) {  // NaN-safe: prefer moving right when fc is NaN
+      a = c;
+      c = d;
+      fc = fd;
+      d = a + g * (b - a);
+      fd = std::abs(f(d));
+    } else {
+      b = d;
+      d = c;
+      fd = fc;
+      c = b - g * (b - a);
+      fc = std::abs(f(c));
+    }
+  }
+  return 0.5 * (a + b);
+}
+
+constexpr int kMaxRoots = 8;
+constexpr int kGrid = 33;
+
+// All roots of f on [lo, hi] that the grid reveals, into roots[]; returns their count.
+template <class F>
+int find_roots(F& f, double lo, double hi, double* roots) {
+  if (!(hi >= lo) || !std::isfinite(lo) || !std::isfinite(hi)) return 0;
+  int n = 0;
+  auto add = [&](double x) {
+    if (n < kMaxRoots) roots[n++] = x;
+  };
+  if (hi - lo <= 1e-300 * std::max(1.0, std::abs(lo))) {
+    add(lo);
+    return n;
+  }
+  std::array<double, kGrid> xs{}, fs{};
+  for (int k = 0; k < kGrid; ++k) {
+    xs[k] = k == kGrid - 1 ? hi : lo + (hi - lo) * k / (kGrid - 1);
+    fs[k] = f(xs[k]);
+  }
+  for (int k = 0; k < kGrid; ++k) {
+    if (fs[k] == 0.0) add(xs[k]);
+  }
+  for (int k = 0; k + 1 < kGrid; ++k) {
+    const double fa = fs[k], fb = fs[k + 1];
+    if (std::isnan(fa) && std::isnan(fb)) continue;
+    if (std::isnan(fa) || std::isnan(fb)) {
+      // A finite/NaN boundary: the root may sit right at the edge of the domain. Locate the edge.
+      double a = xs[k], b = xs[k + 1];
+      const bool a_finite = !std::isnan(fa);
+      for (int it = 0; it < 80; ++it) {
+        const double m = 0.5 * (a + b);
+        if (m == a || m == b) break;
+        const bool m_finite = !std::isnan(f(m));
+        if (m_finite == a_finite) {
+          a = m;
+        } else {
+          b = m;
+        }
+      }
+      const double edge = a_finite ? a : b;
+      const double fe = f(edge);
+      add(edge);
+      const double x_in = a_finite ? xs[k] : xs[k + 1], f_in = a_finite ? fa : fb;
+      if (!std::isnan(fe) && fe != 0.0 && (fe > 0) != (f_in > 0)) {
+        add(a_finite ? refine_root(f, x_in, edge, f_in, fe) : refine_root(f, edge, x_in, fe, f_in));
+      }
+      continue;
+    }
+    if (fa != 0.0 && fb != 0.0 && ((fa > 0) != (fb > 0))) add(refine_root(f, xs[k], xs[k + 1], fa, fb));
+  }
+  // Close pairs of roots (or a touching root) between two grid points of equal sign.
+  for (int k = 1; k + 1 < kGrid; ++k) {
+    const double fm = fs[k];
+    if (std::isnan(fm) || std::isnan(fs[k - 1]) || std::isnan(fs[k + 1])) continue;
+    if (!(std::abs(fm) <= std::abs(fs[k - 1]) && std::abs(fm) <= std::abs(fs[k + 1]))) continue;
+    if ((fm > 0) != (fs[k - 1] > 0) || (fm > 0) != (fs[k + 1] > 0)) continue;
+    const double xm = minimize_abs(f, xs[k - 1], xs[k + 1]);
+    const double fx = f(xm);
+    if (std::isnan(fx)) continue;
+    if ((fx > 0) != (fm > 0) || fx == 0.0) {
+      add(refine_root(f, xs[k - 1], xm, fs[k - 1], fx));
+      add(refine_root(f, xm, xs[k + 1], fx, fs[k + 1]));
+    } else {
+      add(xm);  // a touching root or a near miss: validation decides
+    }
+  }
+  // The ends of the interval (family boundaries) are candidates too.
+  add(lo);
+  add(hi);
+  return n;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Validation.
+
+struct Target {
+  double position;
+  double velocity;
+  bool check_position;
+};
+
+// True when `p` (already in original coordinates) stays within the limits from its first segment on
+// and ends at the target. Segment durations must be finite and non-negative.
+bool valid_profile(const Profile& p, const Target& target, const DofLimits& l) {
+  const double vtol_hi = limit_tolerance(l.vmax), vtol_lo = limit_tolerance(l.vmin);
+  const double atol_hi = limit_tolerance(l.amax), atol_lo = limit_tolerance(l.amin);
+  // A profile that starts after a brake may begin slightly outside the velocity limits, heading
+  // back inside (the brake stops early so as not to overshoot the opposite limit). Until it is
+  // inside, the velocity must only move towards the limits.
+  State s = p.start;
+  bool returning = s.velocity > l.vmax + vtol_hi || s.velocity < l.vmin - vtol_lo;
+  double worst = s.velocity;
+  auto velocity_ok = [&](double v) {
+    if (v <= l.vmax + vtol_hi && v >= l.vmin - vtol_lo) {
+      returning = false;
+      return true;
+    }
+    if (!returning) return false;
+    // Still outside on the side it started on, and no farther out than before.
+    const bool toward = worst > l.vmax ? (v > l.vmax && v <= worst) : (v < l.vmin && v >= worst);
+    worst = v;
+    return toward;
+  };
+  if (s.acceleration > l.amax + atol_hi || s.acceleration < l.amin - atol_lo) return false;
+  for (std::size_t k = 0; k < p.count; ++k) {
+    const Segment& seg = p.segments[k];
+    if (!(seg.duration >= 0.0) || !std::isfinite(seg.duration)) return false;
+    if (std::abs(seg.jerk) > l.jerk * (1.0 + 1e-12)) return false;
+    // Velocity extremum inside the segment, where the acceleration crosses zero.
+    if (seg.jerk != 0.0) {
+      const double tz = -s.acceleration / seg.jerk;
+      if (tz > 0.0 && tz < seg.duration && !velocity_ok(integrate(s, seg.jerk, tz).velocity)) return false;
+    }
+    s = integrate(s, seg.jerk, seg.duration);
+    if (!velocity_ok(s.velocity) || s.acceleration > l.amax + atol_hi || s.acceleration < l.amin - atol_lo) {
+      return false;
+    }
+  }
+  if (std::abs(s.acceleration) > 1e-10 * std::max(1.0, std::max(l.amax, -l.amin)) * 1e-0) return false;
+  if (std::abs(s.velocity - target.velocity) > 1e-8 * std::max(1.0, std::abs(target.velocity))) return false;
+  if (target.check_position &&
+      std::abs(s.position - target.position) > 1e-8 * std::max(1.0, std::abs(target.position))) {
+    return false;
+  }
+  return true;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Time-optimal velocity change (seed 7.3), up-normalized limits: from (v, a) with a within limits to
+// (vt, 0). Appends its (at most three) segments to `p`; returns the duration. Also gives the position
+// gained when `gain` is set.
+
+struct VelocityChange {
+  double t1, t2, t3;  // arc to the peak, plateau, arc back to zero
+  double j1, peak, j3;
+  double duration() const { return t1 + t2 + t3; }
+};
+
+VelocityChange velocity_change(double v, double a, double vt, const DofLimits& l) {
+  const double J = l.jerk;
+  const double v_natural = v + a * std::abs(a) / (2.0 * J);  // velocity when a is brought to 0 at once
+  VelocityChange c{};
+  if (vt >= v_natural) {
+    double peak = std::sqrt(std::max(0.0, J * (vt - v) + a * a / 2.0));
+    if (peak > l.amax) {
+      c = {(l.amax - a) / J, (vt - v - (2.0 * l.amax * l.amax - a * a) / (2.0 * J)) / l.amax, l.amax / J, J,
+           l.amax, -J};
+    } else {
+      c = {(peak - a) / J, 0.0, peak / J, J, peak, -J};
+    }
+  } else {
+    double peak = -std::sqrt(std::max(0.0, J * (v - vt) + a * a / 2.0));
+    if (peak < l.amin) {
+      c = {(a - l.amin) / J, (vt - v + (2.0 * l.amin * l.amin - a * a) / (2.0 * J)) / l.amin, -l.amin / J, -J,
+           l.amin, J};
+    } else {
+      c = {(a - peak) / J, 0.0, -peak / J, -J, peak, J};
+    }
+  }
+  c.t1 = std::max(c.t1, 0.0);
+  c.t2 = std::max(c.t2, 0.0);
+  c.t3 = std::max(c.t3, 0.0);
+  return c;
+}
+
+State apply(const State& s, const VelocityChange& c) {
+  State r = integrate(s, c.j1, c.t1);
+  r = integrate(r, 0.0, c.t2);
+  return integrate(r, c.j3, c.t3);
+}
+
+void push(Profile& p, const VelocityChange& c) {
+  p.push(c.t1, c.j1);
+  p.push(c.t2, 0.0);
+  p.push(c.t3, c.j3);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Variant B: bring a state that is, or will unavoidably be, outside the limits back inside, as fast
+// as the jerk allows. Appends at most two segments; returns the state afterwards.
+
+State brake(const State& s0, const DofLimits& l, Profile& p, bool velocity_limits) {
+  const double J = l.jerk;
+  const double v = s0.velocity, a = s0.acceleration;
+  // Velocity when the acceleration is brought to zero with maximum jerk.
+  const double v_zero = v + a * std::abs(a) / (2.0 * J);
+  auto velocity_brake = [&](const State& s, double d) -> State {
+    // Mirror so that the violation is above vmax: apply -J until v is back at vmax or the
+    // acceleration reaches amin; then hold amin until v is back at vmax. Never undershoot vmin.
+    const DofLimits m = mirrored(l, d);
+    const double vm = d * s.velocity, am = d * s.acceleration;
+    const double t_to_vmax = (am + std::sqrt(std::max(0.0, am * am + 2.0 * J * (vm - m.vmax)))) / J;
+    // Latest switch to +J that still avoids undershooting vmin.
+    const double t_to_vmin = (am + std::sqrt(std::max(0.0, am * am / 2.0 + J * (vm - m.vmin)))) / J;
+    const double t_to_amin = (am - m.amin) / J;
+    const double t1 = std::min(t_to_vmax, t_to_vmin);
+    if (t_to_amin < t1) {
+      const State q = integrate(s, -d * J, std::max(t_to_amin, 0.0));
+      const double vq = d * q.velocity;
+      const double hold_to_vmax = (vq - m.vmax) / -m.amin;
+      const double hold_to_vmin = (vq - m.vmin) / -m.amin - (-m.amin) / (2.0 * J);
+      p.push(std::max(t_to_amin, 0.0), -d * J);
+      const double t2 = std::max(0.0, std::min(hold_to_vmax, hold_to_vmin));
+      p.push(t2, 0.0);
+      return integrate(q, 0.0, t2);
+    }
+    p.push(std::max(t1, 0.0), -d * J);
+    return integrate(s, -d * J, std::max(t1, 0.0));
+  };
+  auto acceleration_brake = [&](double d) -> State {
+    // Mirrored so that a > amax: apply -J down to amax; if v is below vmin then, hold amax until it is
+    // back (but not so long that v would overshoot vmax when a returns to zero).
+    const DofLimits m = mirrored(l, d);
+    const State sm = mirrored(s0, d);
+    const double vz = sm.velocity + sm.acceleration * sm.acceleration / (2.0 * J);
+    if (velocity_limits && vz > m.vmax) return velocity_brake(s0, d);
+    const double t1 = (sm.acceleration - m.amax) / J;
+    const State q = integrate(s0, -d * J, t1);
+    p.push(t1, -d * J);
+    const double vq = d * q.velocity;
+    if (velocity_limits && vq < m.vmin) {
+      const double hold_to_vmin = (m.vmin - vq) / m.amax;
+      const double hold_to_vmax = (m.vmax - vq) / m.amax - m.amax / (2.0 * J);
+      const double t2 = std::max(0.0, std::min(hold_to_vmin, hold_to_vmax));
+      p.push(t2, 0.0);
+      return integrate(q, 0.0, t2);
+    }
+    return q;
+  };
+  if (a > l.amax) return acceleration_brake(+1.0);
+  if (a < l.amin) return acceleration_brake(-1.0);
+  if (!velocity_limits) return s0;
+  const bool over = v > l.vmax || (a > 0 && v_zero > l.vmax);
+  const bool under = v < l.vmin || (a < 0 && v_zero < l.vmin);
+  // When both hold (above vmax but heading below vmin), the downward violation is the one to fight:
+  // the velocity comes back below vmax by itself.
+  if (under && (a < 0 || !over)) return velocity_brake(s0, -1.0);
+  if (over) return velocity_brake(s0, +1.0);
+  return s0;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Candidate bookkeeping.
+
+struct Candidates {
+  static constexpr int kMax = 48;
+  std::array<Profile, kMax> profiles;
+  std::array<double, kMax> durations{};
+  int count = 0;
+
+  void add(const Profile& p) {
+    if (count < kMax) {
+      profiles[count] = p;
+      durations[count] = p.duration();
+      ++count;
+    }
+  }
+};
+
+// Builds the main profile (after the brake) for one family member into `out` (mirrored coords,
+// starting at `s`), or returns the position residual only when out == nullptr.
+// ---- Step 1 families (up direction, mirrored coordinates) ----
+
+// The two-arc tail (-J, +J) from (v, a) ending at (vf, 0) with the bottom acceleration u >= amin.
+// Returns false when it does not exist.
+bool tail_down_up(double v, double a, double vf, const DofLimits& l, double& t_down, double& t_up) {
+  const double J = l.jerk;
+  const double u2 = (a * a + 2.0 * J * (v - vf)) / 2.0;
+  if (u2 < 0.0) return false;
+  const double u = -std::sqrt(u2);
+  if (u < l.amin - limit_tolerance(l.amin)) return false;
+  t_down = (a - u) / J;
+  t_up = -u / J;
+  return t_down >= 0.0;
+}
+
+struct Step1Context {
+  State s;        // start (mirrored, after the brake)
+  double pf, vf;  // target (mirrored)
+  DofLimits l;    // mirrored limits
+};
+
+// Family NONE: +J t1, -J t35, +J t7.
+double family_none(const Step1Context& c, double t1, Profile* out) {
+  const double J = c.l.jerk;
+  const State s1 = integrate(c.s, J, t1);
+  double td, tu;
+  if (!tail_down_up(s1.velocity, s1.acceleration, c.vf, c.l, td, tu)) return kNaN;
+  const State e = integrate(integrate(s1, -J, td), J, tu);
+  if (out) {
+    out->push(t1, J);
+    out->push(td, -J);
+    out->push(tu, J);
+  }
+  return e.position - c.pf;
+}
+
+// Family ACC0: +J up to amax, plateau t2, -J, +J.
+double family_acc0(const Step1Context& c, double t2, Profile* out) {
+  const double J = c.l.jerk;
+  const double t1 = std::max(0.0, (c.l.amax - c.s.acceleration) / J);
+  const State s1 = integrate(c.s, J, t1);
+  const State s2 = integrate(s1, 0.0, t2);
+  double td, tu;
+  if (!tail_down_up(s2.velocity, s2.acceleration, c.vf, c.l, td, tu)) return kNaN;
+  const State e = integrate(integrate(s2, -J, td), J, tu);
+  if (out) {
+    out->push(t1, J);
+    out->push(t2, 0.0);
+    out->push(td, -J);
+    out->push(tu, J);
+  }
+  return e.position - c.pf;
+}
+
+// Family ACC1: +J t1, -J down to amin, plateau t6, +J to zero.
+double family_acc1(const Step1Context& c, double t1, Profile* out) {
+  const double J = c.l.jerk, amin = c.l.amin;
+  const State s1 = integrate(c.s, J, t1);
+  const double a1 = s1.acceleration;
+  const double t35 = (a1 - amin) / J;
+  const double t7 = -amin / J;
+  const double t6 = (c.vf - s1.velocity - (a1 * a1 - 2.0 * amin * amin) / (2.0 * J)) / amin;
+  if (t35 < 0.0 || t6 < 0.0) return kNaN;
+  const State e = integrate(integrate(integrate(s1, -J, t35), 0.0, t6), J, t7);
+  if (out) {
+    out->push(t1, J);
+    out->push(t35, -J);
+    out->push(t6, 0.0);
+    out->push(t7, J);
+  }
+  return e.position - c.pf;
+}
+
+// Family ACC0_ACC1: +J to amax, plateau t2, -J to amin, plateau t6, +J to zero.
+double family_acc0_acc1(const Step1Context& c, double t2, Profile* out) {
+  const double J = c.l.jerk, amax = c.l.amax, amin = c.l.amin;
+  const double t1 = std::max(0.0, (amax - c.s.acceleration) / J);
+  const State s2 = integrate(integrate(c.s, J, t1), 0.0, t2);
+  const double t35 = (amax - amin) / J;
+  const double t7 = -amin / J;
+  const double t6 = (c.vf - s2.velocity - (amax * amax - 2.0 * amin * amin) / (2.0 * J)) / amin;
+  if (t6 < 0.0) return kNaN;
+  const State e = integrate(integrate(integrate(s2, -J, t35), 0.0, t6), J, t7);
+  if (out) {
+    out->push(t1, J);
+    out->push(t2, 0.0);
+    out->push(t35, -J);
+    out->push(t6, 0.0);
+    out->push(t7, J);
+  }
+  return e.position - c.pf;
+}
+
+// Family VEL (with or without acceleration plateaus): velocity change to vmax, cruise, velocity
+// change to vf. Closed form.
+bool family_vel(const Step1Context& c, Profile& out) {
+  const double vmax = c.l.vmax;
+  const VelocityChange up = velocity_change(c.s.velocity, c.s.acceleration, vmax, c.l);
+  const State s3 = apply(c.s, up);
+  const VelocityChange down = velocity_change(vmax, 0.0, c.vf, c.l);
+  const State e = apply({s3.position, vmax, 0.0}, down);
+  const double t4 = (c.pf - e.position) / vmax;
+  if (!(t4 >= 0.0)) return false;
+  push(out, up);
+  out.push(t4, 0.0);
+  push(out, down);
+  return true;
+}
+
+template <class Family>
+void solve_family(const Step1Context& c, const State& start, double d, const Profile& prefix, Family family,
+                  double lo, double hi, const Target& target, const DofLimits& limits, Candidates& found) {
+  auto residual = [&](double x) { return family(c, x, nullptr); };
+  double roots[kMaxRoots];
+  const int n = find_roots(residual, lo, hi, roots);
+  for (int r = 0; r < n; ++r) {
+    Profile p = prefix;
+    const std::size_t first = p.count;
+    if (std::isnan(family(c, roots[r], &p))) continue;
+    for (std::size_t k = first; k < p.count; ++k) p.segments[k].jerk *= d;
+    p.start = start;
+    // Validate the part after the brake against the limits; the whole profile must end on target.
+    Profile main;
+    main.start = prefix.count ? prefix.end() : start;
+    for (std::size_t k = first; k < p.count; ++k) main.push(p.segments[k].duration, p.segments[k].jerk);
+    if (valid_profile(main, target, limits)) found.add(p);
+  }
+}
+
+void step1_candidates(const State& start, const Profile& prefix, const State& s, double pf, double vf,
+                      const DofLimits& l, Candidates& found) {
+  const Target target{pf, vf, true};
+  for (double d : {+1.0, -1.0}) {
+    const Step1Context c{mirrored(s, d), d * pf, d * vf, mirrored(l, d)};
+    const double J = c.l.jerk;
+    const double t1_max = std::max(0.0, (c.l.amax - c.s.acceleration) / J);
+    // Upper bound of the amax plateau: beyond it the velocity peak would exceed vmax.
+    const State at_amax = integrate(c.s, J, t1_max);
+    const double t2_max =
+        std::max(0.0, (c.l.vmax - c.l.amax * c.l.amax / (2.0 * J) - at_amax.velocity) / c.l.amax);
+    solve_family(c, start, d, prefix, family_none, 0.0, t1_max, target, l, found);
+    solve_family(c, start, d, prefix, family_acc1, 0.0, t1_max, target, l, found);
+    solve_family(c, start, d, prefix, family_acc0, 0.0, t2_max, target, l, found);
+    solve_family(c, start, d, prefix, family_acc0_acc1, 0.0, t2_max, target, l, found);
+    Profile p = prefix;
+    const std::size_t first = p.count;
+    if (family_vel(c, p)) {
+      for (std::size_t k = first; k < p.count; ++k) p.segments[k].jerk *= d;
+      p.start = start;
+      Profile main;
+      main.start = s;
+      for (std::size_t k = first; k < p.count; ++k) main.push(p.segments[k].duration, p.segments[k].jerk);
+      if (valid_profile(main, target, l)) found.add(p);
+    }
+  }
+}
+
+// Sorted distinct durations of the candidates (near-equal ones merged).
+int distinct_durations(const Candidates& c, double* out, int* index) {
+  int order[Candidates::kMax];
+  for (int k = 0; k < c.count; ++k) order[k] = k;
+  std::sort(order, order + c.count, [&](int x, int y) { return c.durations[x] < c.durations[y]; });
+  int n = 0;
+  for (int k = 0; k < c.count; ++k) {
+    const double t = c.durations[order[k]];
+    if (n > 0 && t - out[n - 1] <= 1e-9 * std::max(1.0, t)) continue;
+    out[n] = t;
+    index[n] = order[k];
+    ++n;
+  }
+  return n;
+}
+
+// ---- Step 2 families (fixed duration T) ----
+
+struct Step2Context {
+  State s;
+  double pf, vf, T;
+  DofLimits l;
+};
+
+// Cruise family: velocity change to vc, cruise, velocity change to vf; the cruise fills the time.
+double family_cruise(const Step2Context& c, double vc, Profile* out) {
+  const VelocityChange first = velocity_change(c.s.velocity, c.s.acceleration, vc, c.l);
+  const VelocityChange second = velocity_change(vc, 0.0, c.vf, c.l);
+  const double t4 = c.T - first.duration() - second.duration();
+  if (t4 < 0.0) return kNaN;
+  const State s3 = apply(c.s, first);
+  const State e = apply(integrate({s3.position, vc, 0.0}, 0.0, t4), second);
+  if (out) {
+    push(*out, first);
+    out->push(t4, 0.0);
+    push(*out, second);
+  }
+  return e.position - c.pf;
+}
+
+// Four arcs +J x, -J y, +J z, -J w with x + y + z + w = T and zero final acceleration; the split
+// of y and w follows from the final velocity (the larger-y root when `late` is false).
+double family_udud(const Step2Context& c, double x, bool late, Profile* out) {
+  const double J = c.l.jerk;
+  const double R = c.T - x;
+  if (R < 0.0) return kNaN;
+  const State s1 = integrate(c.s, J, x);
+  const double a1 = s1.acceleration;
+  // Final acceleration: a1 - J y + J z - J w = 0  =>  z - (y + w) = -a1/J.  With y + z + w = R:
+  const double z = (R - a1 / J) / 2.0;
+  const double yw = R - z;
+  if (z < 0.0 || yw < 0.0) return kNaN;
+  // Velocity as a function of y (w = yw - y) is quadratic: solve v_end(y) = vf.
+  auto v_end = [&](double y) {
+    const State e = integrate(integrate(integrate(s1, -J, y), J, z), -J, yw - y);
+    return e.velocity;
+  };
+  const double f0 = v_end(0.0), fh = v_end(0.5 * yw), f1 = v_end(yw);
+  // Interpolating quadratic in y through three points.
+  const double h = 0.5 * yw;
+  double y = kNaN;
+  if (yw == 0.0) {
+    y = 0.0;
+  } else {
+    const double A = (f0 - 2.0 * fh + f1) / (2.0 * h * h);
+    const double B = (fh - f0) / h - A * h;
+    const double C = f0 - c.vf;
+    double r1 = kNaN, r2 = kNaN;
+    if (std::abs(A) < 1e-300) {
+      if (B != 0.0) r1 = -C / B;
+    } else {
+      const double disc = B * B - 4.0 * A * C;
+      if (disc >= 0.0) {
+        const double q = -0.5 * (B + std::copysign(std::sqrt(disc), B));
+        r1 = q / A;
+        r2 = q != 0.0 ? C / q : kNaN;
+      }
+    }
+    const double tol = 1e-12 * std::max(1.0, yw);
+    auto in = [&](double r) { return std::isfinite(r) && r >= -tol && r <= yw + tol; };
+    const bool i1 = in(r1), i2 = in(r2);
+    if (i1 && i2) {
+      y = late ? std::min(r1, r2) : std::max(r1, r2);
+    } else if (i1) {
+      y = late ? kNaN : r1;
+    } else if (i2) {
+      y = late ? kNaN : r2;
+    }
+    if (std::isnan(y)) return kNaN;
+    y = std::clamp(y, 0.0, yw);
+  }
+  const double w = yw - y;
+  const State e = integrate(integrate(integrate(s1, -J, y), J, z), -J, w);
+  if (out) {
+    out->push(x, J);
+    out->push(y, -J);
+    out->push(z, J);
+    out->push(w, -J);
+  }
+  return e.position - c.pf;
+}
+
+// A profile of exactly T with end position p (in original coordinates), for blending.
+struct Member {
+  Profile profile;
+  double end_position;
+};
+
+Profile blend(const Profile& a, const Profile& b, double lambda) {
+  // Jerk λ·j_a(t) + (1-λ)·j_b(t) on the union of both breakpoint sets.
+  Profile r;
+  r.start = a.start;
+  std::size_t ia = 0, ib = 0;
+  double ra = a.count ? a.segments[0].duration : 0.0, rb = b.count ? b.segments[0].duration : 0.0;
+  while (ia < a.count || ib < b.count) {
+    const double ja = ia < a.count ? a.segments[ia].jerk : 0.0;
+    const double jb = ib < b.count ? b.segments[ib].jerk : 0.0;
+    double step;
+    if (ia >= a.count) {
+      step = rb;
+    } else if (ib >= b.count) {
+      step = ra;
+    } else {
+      step = std::min(ra, rb);
+    }
+    if (!r.push(step, lambda * ja + (1.0 - lambda) * jb)) break;
+    if (ia < a.count) {
+      ra -= step;
+      if (ra <= 0.0 && ++ia < a.count) ra = a.segments[ia].duration;
+    }
+    if (ib < b.count) {
+      rb -= step;
+      if (rb <= 0.0 && ++ib < b.count) rb = b.segments[ib].duration;
+    }
+  }
+  return r;
+}
+
+}  // namespace
+
+// =============================================================================================
+
+bool time_optimal_position(const State& start, double pf, double vf, const DofLimits& l, Profile& profile,
+                           BlockedIntervals& blocked) {
+  blocked = {};
+  Profile prefix;
+  prefix.start = start;
+  const State s = brake(start, l, prefix, true);
+  Candidates found;
+  step1_candidates(start, prefix, s, pf, vf, l, found);
+  if (found.count == 0) return false;
+  double durations[Candidates::kMax];
+  int index[Candidates::kMax];
+  const int n = distinct_durations(found, durations, index);
+  profile = found.profiles[index[0]];
+  // Valid solutions beyond the fastest come in pairs bounding blocked intervals.
+  for (int k = 1; k + 1 < n && blocked.count < blocked.intervals.size(); k += 2) {
+    blocked.intervals[blocked.count++] = {durations[k], durations[k + 1]};
+  }
+  return true;
+}
+
+bool fixed_time_position(const State& start, double pf, double vf, const DofLimits& l, double T, Profile& profile) {
+  Profile prefix;
+  prefix.start = start;
+  const State s = brake(start, l, prefix, true);
+  const double t_brake = prefix.duration();
+  const double Tm = T - t_brake;
+  if (Tm < 0.0) return false;
+  const Target target{pf, vf, true};
+
+  // Members of duration T found along the way, for blending when no member hits the target.
+  Member below{}, above{};
+  bool have_below = false, have_above = false;
+  auto consider = [&](const Profile& main_mirrored, double d) -> bool {
+    Profile p = prefix;
+    for (std::size_t k = 0; k < main_mirrored.count; ++k) {
+      p.push(main_mirrored.segments[k].duration, d * main_mirrored.segments[k].jerk);
+    }
+    p.start = start;
+    Profile main;
+    main.start = s;
+    for (std::size_t k = prefix.count; k < p.count; ++k) main.push(p.segments[k].duration, p.segments[k].jerk);
+    const Target loose{pf, vf, false};
+    if (!valid_profile(main, loose, l)) return false;
+    const double pe = p.end().position;
+    if (std::abs(pe - pf) <= 1e-8 * std::max(1.0, std::abs(pf))) {
+      profile = p;
+      return true;
+    }
+    if (pe < pf && (!have_below || pe > below.end_position)) {
+      below = {p, pe};
+      have_below = true;
+    }
+    if (pe > pf && (!have_above || pe < above.end_position)) {
+      above = {p, pe};
+      have_above = true;
+    }
+    return false;
+  };
+
+  for (double d : {+1.0, -1.0}) {
+    const Step2Context c{mirrored(s, d), d * pf, d * vf, Tm, mirrored(l, d)};
+    double roots[kMaxRoots];
+    // Cruise family over the velocity range (one direction suffices; it spans both signs).
+    if (d > 0) {
+      auto residual = [&](double vc) { return family_cruise(c, vc, nullptr); };
+      const int n = find_roots(residual, c.l.vmin, c.l.vmax, roots);
+      for (int r = 0; r < n; ++r) {
+        Profile m;
+        if (std::isnan(family_cruise(c, roots[r], &m))) continue;
+        if (consider(m, d)) return true;
+      }
+    }
+    const double x_max = std::max(0.0, std::min(Tm, (c.l.amax - c.s.acceleration) / c.l.jerk));
+    for (bool late : {false, true}) {
+      auto residual = [&](double x) { return family_udud(c, x, late, nullptr); };
+      const int n = find_roots(residual, 0.0, x_max, roots);
+      for (int r = 0; r < n; ++r) {
+        Profile m;
+        if (std::isnan(family_udud(c, roots[r], late, &m))) continue;
+        if (consider(m, d)) return true;
+      }
+    }
+  }
+  // No single member hit the target: sample members for a bracketing pair and blend.
+  for (double d : {+1.0, -1.0}) {
+    const Step2Context c{mirrored(s, d), d * pf, d * vf, Tm, mirrored(l, d)};
+    constexpr int kSamples = 64;
+    for (int k = 0; k <= kSamples; ++k) {
+      if (d > 0) {
+        const double vc = c.l.vmin + (c.l.vmax - c.l.vmin) * k / kSamples;
+        Profile m;
+        if (!std::isnan(family_cruise(c, vc, &m)) && consider(m, d)) return true;
+      }
+      const double x_max = std::max(0.0, std::min(Tm, (c.l.amax - c.s.acceleration) / c.l.jerk));
+      for (bool late : {false, true}) {
+        Profile m;
+        if (!std::isnan(family_udud(c, x_max * k / kSamples, late, &m)) && consider(m, d)) return true;
+      }
+    }
+  }
+  if (have_below && have_above) {
+    const double lambda = (pf - below.end_position) / (above.end_position - below.end_position);
+    Profile p = blend(above.profile, below.profile, lambda);
+    Profile main;
+    main.start = s;
+    // Brake segments are shared by both members, so the blend starts with them unchanged.
+    for (std::size_t k = prefix.count; k < p.count; ++k) main.push(p.segments[k].duration, p.segments[k].jerk);
+    if (valid_profile(main, target, l)) {
+      profile = p;
+      return true;
+    }
+  }
+  return false;
+}
+
+bool time_optimal_velocity(const State& start, double vf, const DofLimits& l, Profile& profile) {
+  profile = {};
+  profile.start = start;
+  const State s = brake(start, l, profile, false);
+  push(profile, velocity_change(s.velocity, s.acceleration, vf, l));
+  return true;
+}
+
+bool fixed_time_velocity(const State& start, double vf, const DofLimits& l, double T, Profile& profile) {
+  Profile prefix;
+  prefix.start = start;
+  const State s = brake(start, l, prefix, false);
+  const double Tm = T - prefix.duration();
+  if (Tm < 0.0) return false;
+  const double J = l.jerk;
+  // Peak acceleration ap: arc from a0 to ap, plateau at ap, arc back to zero, filling Tm exactly.
+  auto build = [&](double ap, Profile* out) -> double {
+    const double t1 = std::abs(ap - s.acceleration) / J;
+    const double t3 = std::abs(ap) / J;
+    const double t2 = Tm - t1 - t3;
+    if (t2 < 0.0) return kNaN;
+    const double j1 = ap >= s.acceleration ? J : -J;
+    const double j3 = ap >= 0.0 ? -J : J;
+    const State e = integrate(integrate(integrate(s, j1, t1), 0.0, t2), j3, t3);
+    if (out) {
+      out->push(t1, j1);
+      out->push(t2, 0.0);
+      out->push(t3, j3);
+    }
+    return e.velocity - vf;
+  };
+  double roots[kMaxRoots];
+  auto residual = [&](double ap) { return build(ap, nullptr); };
+  const int n = find_roots(residual, l.amin, l.amax, roots);
+  // Prefer the smallest peak magnitude: the gentlest motion of that duration.
+  int best = -1;
+  for (int r = 0; r < n; ++r) {
+    Profile m;
+    m.start = s;
+    if (std::isnan(build(roots[r], &m))) continue;
+    const Target target{0.0, vf, false};
+    if (!valid_profile(m, target, {INFINITY, -INFINITY, l.amax, l.amin, l.jerk})) continue;
+    if (best < 0 || std::abs(roots[r]) < std::abs(roots[best])) best = r;
+  }
+  if (best < 0) return false;
+  profile = prefix;
+  build(roots[best], &profile);
+  profile.start = start;
+  return true;
+}
+
+}  // namespace reflexplan::otg::detail

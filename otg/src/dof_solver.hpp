@@ -1,0 +1,30 @@
+#pragma once
+// Internal: the single-DOF problems every synchronized trajectory is made of (seed ch. 4, 5).
+
+#include "reflexplan/otg/profile.hpp"
+#include "reflexplan/otg/trajectory.hpp"
+
+namespace reflexplan::otg::detail {
+
+/// Kinematic limits of one DOF: vmin < 0 < vmax, amin < 0 < amax, jerk > 0.
+struct DofLimits {
+  double vmax, vmin, amax, amin, jerk;
+};
+
+/// Step 1, position interface: the time-optimal profile from `start` to (pf, vf, 0), including a
+/// Variant B recovery prefix when `start` is, or will unavoidably be, outside the limits; and the
+/// blocked intervals of durations. False only when no valid profile was found.
+bool time_optimal_position(const State& start, double pf, double vf, const DofLimits& limits, Profile& profile,
+                           BlockedIntervals& blocked);
+
+/// Step 2, position interface: a profile reaching (pf, vf, 0) at exactly `duration` within the limits.
+bool fixed_time_position(const State& start, double pf, double vf, const DofLimits& limits, double duration,
+                         Profile& profile);
+
+/// Step 1, velocity interface: the time-optimal profile to (vf, 0), position free.
+bool time_optimal_velocity(const State& start, double vf, const DofLimits& limits, Profile& profile);
+
+/// Step 2, velocity interface: reach (vf, 0) at exactly `duration`.
+bool fixed_time_velocity(const State& start, double vf, const DofLimits& limits, double duration, Profile& profile);
+
+}  // namespace reflexplan::otg::detail

@@ -1,0 +1,90 @@
+#include "reflexplan/otg/profile.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace reflexplan::otg {
+
+double Profile::duration() const {
+  double t = 0.0;
+  for (std::size_t k = 0; k < count; ++k) t += segments[k].duration;
+  return t;
+}
+
+bool Profile::push(double duration, double jerk) {
+  if (!(duration > 0.0)) return true;
+  if (count == kMaxSegments) return false;
+  segments[count++] = {duration, jerk};
+  return true;
+}
+
+State Profile::at_time(double t, double* jerk) const {
+  State s = start;
+  double elapsed = 0.0;
+  for (std::size_t k = 0; k < count; ++k) {
+    const Segment& seg = segments[k];
+    if (t <= elapsed + seg.duration) {
+      if (jerk) *jerk = seg.jerk;
+      return integrate(s, seg.jerk, std::max(0.0, t - elapsed));
+    }
+    s = integrate(s, seg.jerk, seg.duration);
+    elapsed += seg.duration;
+  }
+  if (jerk) *jerk = 0.0;
+  return integrate(s, 0.0, std::max(0.0, t - elapsed));
+}
+
+State Profile::end() const {
+  State s = start;
+  for (std::size_t k = 0; k < count; ++k) s = integrate(s, segments[k].jerk, segments[k].duration);
+  return s;
+}
+
+PositionExtrema Profile::position_extrema() const {
+  PositionExtrema e{start.position, start.position, 0.0, 0.0};
+  auto consider = [&e](double p, double t) {
+    if (p < e.min) {
+      e.min = p;
+      e.t_min = t;
+    }
+    if (p > e.max) {
+      e.max = p;
+      e.t_max = t;
+    }
+  };
+  State s = start;
+  double elapsed = 0.0;
+  for (std::size_t k = 0; k < count; ++k) {
+    const Segment& seg = segments[k];
+    // Velocity on the segment: v + a τ + j τ²/2; its roots in (0, duration) are position extrema.
+    const double qa = seg.jerk / 2.0, qb = s.acceleration, qc = s.velocity;
+    double roots[2];
+    int n = 0;
+    if (std::abs(qa) < 1e-300) {
+      if (std::abs(qb) > 1e-300) roots[n++] = -qc / qb;
+    } else {
+      const double disc = qb * qb - 4.0 * qa * qc;
+      if (disc >= 0.0) {
+        const double sq = std::sqrt(disc);
+        const double q = -0.5 * (qb + std::copysign(sq, qb));
+        if (q != 0.0) {
+          roots[n++] = q / qa;
+          roots[n++] = qc / q;
+        } else {
+          roots[n++] = 0.0;
+        }
+      }
+    }
+    for (int r = 0; r < n; ++r) {
+      if (roots[r] > 0.0 && roots[r] < seg.duration) {
+        consider(integrate(s, seg.jerk, roots[r]).position, elapsed + roots[r]);
+      }
+    }
+    s = integrate(s, seg.jerk, seg.duration);
+    elapsed += seg.duration;
+    consider(s.position, elapsed);
+  }
+  return e;
+}
+
+}  // namespace reflexplan::otg
