@@ -23,8 +23,7 @@ State state_of(const Input& in, std::size_t i) {
 
 // A disabled DOF keeps its acceleration: one zero-jerk segment over the whole duration.
 void hold_acceleration(const State& s, double duration, Profile& p) {
-  p.start = s;
-  p.count = 0;
+  p.reset(s);
   p.push(duration, 0.0);
 }
 
@@ -128,10 +127,12 @@ bool phase_synchronize(const Input& in, Trajectory& traj) {
   for (std::size_t i = 0; i < n; ++i) {
     Profile& p = traj.profiles[i];
     if (!in.enabled[i]) continue;
-    p.start = state_of(in, i);
-    p.count = line_profile.count;
+    const State s0 = state_of(in, i);
+    p.reset(s0);
     for (std::size_t k = 0; k < line_profile.count; ++k) {
-      p.segments[k] = {line_profile.segments[k].duration, line_profile.segments[k].jerk * dir[i]};
+      const State& e = line_profile.ends[k];
+      p.push(line_profile.segments[k].duration, line_profile.segments[k].jerk * dir[i],
+             {s0.position + dir[i] * e.position, dir[i] * e.velocity, dir[i] * e.acceleration});
     }
   }
   return true;

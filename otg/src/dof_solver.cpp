@@ -16,6 +16,8 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <cstdio>
+#include <cstdlib>
 
 namespace reflexplan::otg::detail {
 
@@ -37,9 +39,9 @@ DofLimits mirrored(const DofLimits& l, double d) {
 
 State mirrored(const State& s, double d) { return {d * s.position, d * s.velocity, d * s.acceleration}; }
 
-void mirror_jerks(Profile& p, double d) {
-  if (d > 0) return;
-  for (std::size_t k = 0; k < p.count; ++k) p.segments[k].jerk = -p.segments[k].jerk;
+// Appends the segments of `m` (built in coordinates mirrored by d) to `dst` in original coordinates.
+void append_mirrored(Profile& dst, const Profile& m, double d) {
+  for (std::size_t k = 0; k < m.count; ++k) dst.push(m.segments[k].duration, d * m.segments[k].jerk, mirrored(m.ends[k], d));
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -197,6 +199,75 @@ int find_roots(F& f, double lo, double hi, double* roots) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// Family domains: a parameter range narrowed by quadratic inequalities, computed exactly so that
+// narrow valid ranges are not stepped over by the root-finding grid.
+
+struct Domain {
+  std::array<Interval, 4> parts{};
+  int count = 0;
+
+  static Domain of(double lo, double hi) {
+    Domain d;
+    if (hi >= lo) d.parts[d.count++] = {lo, hi};
+    return d;
+  }
+
+  // Keeps the x with A x² + B x + C >= -slack, where slack absorbs rounding at the boundaries.
+  void require(double A, double B, double C) {
+    const double slack = 1e-12 * (std::abs(A) + std::abs(B) + std::abs(C));
+    C += slack;
+    // Roots of the quadratic (or line); the set is a union of at most two intervals.
+    double r[2];
+    int nr = 0;
+    if (std::abs(A) <= 1e-14 * (std::abs(B) + std::abs(C))) {
+      if (B != 0.0) r[nr++] = -C / B;
+    } else {
+      const double disc = B * B - 4.0 * A * C;
+      if (disc >= 0.0) {
+        const double q = -0.5 * (B + std::copysign(std::sqrt(disc), B));
+        double x1 = q / A, x2 = q != 0.0 ? C / q : x1;
+        if (x1 > x2) std::swap(x1, x2);
+        r[nr++] = x1;
+        r[nr++] = x2;
+      }
+    }
+    auto value = [&](double x) { return (A * x + B) * x + C; };
+    Domain out;
+    for (int k = 0; k < count; ++k) {
+      // Split the part at the roots and keep the pieces where the quadratic is non-negative.
+      double cuts[4] = {parts[k].begin, 0, 0, parts[k].end};
+      int nc = 1;
+      for (int i = 0; i < nr; ++i) {
+        if (r[i] > parts[k].begin && r[i] < parts[k].end) cuts[nc++] = r[i];
+      }
+      cuts[nc++] = parts[k].end;
+      for (int i = 0; i + 1 < nc; ++i) {
+        const double a = cuts[i], b = cuts[i + 1];
+        if (value(0.5 * (a + b)) >= 0.0 || (a == b && value(a) >= 0.0)) {
+          if (out.count > 0 && out.parts[out.count - 1].end == a) {
+            out.parts[out.count - 1].end = b;
+          } else if (out.count < 4) {
+            out.parts[out.count++] = {a, b};
+          }
+        }
+      }
+    }
+    *this = out;
+  }
+};
+
+template <class F>
+int find_roots(F& f, const Domain& domain, double* roots) {
+  int n = 0;
+  for (int k = 0; k < domain.count && n < kMaxRoots; ++k) {
+    double part[kMaxRoots];
+    const int m = find_roots(f, domain.parts[k].begin, domain.parts[k].end, part);
+    for (int i = 0; i < m && n < kMaxRoots; ++i) roots[n++] = part[i];
+  }
+  return n;
+}
+
+// ---------------------------------------------------------------------------------------------
 // Validation.
 
 struct Target {
@@ -237,7 +308,16 @@ bool valid_profile(const Profile& p, const Target& target, const DofLimits& l) {
       const double tz = -s.acceleration / seg.jerk;
       if (tz > 0.0 && tz < seg.duration && !velocity_ok(integrate(s, seg.jerk, tz).velocity)) return false;
     }
-    s = integrate(s, seg.jerk, seg.duration);
+    // Stored end states may only correct rounding of the integrated ones.
+    const State e = integrate(s, seg.jerk, seg.duration);
+    const State& stored = p.ends[k];
+    const double scale = 1e-9 * (1.0 + seg.duration);
+    if (std::abs(e.acceleration - stored.acceleration) > scale * std::max(1.0, std::abs(l.amax) + l.jerk) ||
+        std::abs(e.velocity - stored.velocity) > scale * std::max(1.0, std::abs(s.velocity) + std::abs(e.velocity)) ||
+        std::abs(e.position - stored.position) > scale * std::max(1.0, std::abs(s.position) + std::abs(e.position))) {
+      return false;
+    }
+    s = stored;
     if (!velocity_ok(s.velocity) || s.acceleration > l.amax + atol_hi || s.acceleration < l.amin - atol_lo) {
       return false;
     }
@@ -295,11 +375,17 @@ State apply(const State& s, const VelocityChange& c) {
   return integrate(r, c.j3, c.t3);
 }
 
-void push(Profile& p, const VelocityChange& c) {
+// Appends a velocity change that is meant to end at (vt, 0): that end state is kept exactly.
+void push(Profile& p, const VelocityChange& c, double vt) {
+  const std::size_t before = p.count;
   p.push(c.t1, c.j1);
   p.push(c.t2, 0.0);
   p.push(c.t3, c.j3);
+  if (p.count > before) p.snap_end({p.end().position, vt, 0.0});
 }
+
+// The last segment of a position profile ends at the target velocity with zero acceleration.
+void snap_tail(Profile& p, double vf) { p.snap_end({p.end().position, vf, 0.0}); }
 
 // ---------------------------------------------------------------------------------------------
 // Variant B: bring a state that is, or will unavoidably be, outside the limits back inside, as fast
@@ -417,6 +503,7 @@ double family_none(const Step1Context& c, double t1, Profile* out) {
     out->push(t1, J);
     out->push(td, -J);
     out->push(tu, J);
+    snap_tail(*out, c.vf);
   }
   return e.position - c.pf;
 }
@@ -435,6 +522,7 @@ double family_acc0(const Step1Context& c, double t2, Profile* out) {
     out->push(t2, 0.0);
     out->push(td, -J);
     out->push(tu, J);
+    snap_tail(*out, c.vf);
   }
   return e.position - c.pf;
 }
@@ -454,6 +542,7 @@ double family_acc1(const Step1Context& c, double t1, Profile* out) {
     out->push(t35, -J);
     out->push(t6, 0.0);
     out->push(t7, J);
+    snap_tail(*out, c.vf);
   }
   return e.position - c.pf;
 }
@@ -474,6 +563,7 @@ double family_acc0_acc1(const Step1Context& c, double t2, Profile* out) {
     out->push(t35, -J);
     out->push(t6, 0.0);
     out->push(t7, J);
+    snap_tail(*out, c.vf);
   }
   return e.position - c.pf;
 }
@@ -488,33 +578,40 @@ bool family_vel(const Step1Context& c, Profile& out) {
   const State e = apply({s3.position, vmax, 0.0}, down);
   const double t4 = (c.pf - e.position) / vmax;
   if (!(t4 >= 0.0)) return false;
-  push(out, up);
+  push(out, up, vmax);
   out.push(t4, 0.0);
-  push(out, down);
+  push(out, down, c.vf);
   return true;
 }
 
+// Turns a family member built in mirrored coordinates into a candidate: the brake prefix followed by
+// the member in original coordinates; kept when the part after the brake is valid.
+void add_candidate(const Profile& prefix, const Profile& member, double d, const Target& target,
+                   const DofLimits& limits, Candidates& found) {
+  Profile main;
+  main.reset(prefix.end());
+  append_mirrored(main, member, d);
+  if (!valid_profile(main, target, limits)) return;
+  Profile p = prefix;
+  append_mirrored(p, main, 1.0);
+  found.add(p);
+}
+
 template <class Family>
-void solve_family(const Step1Context& c, const State& start, double d, const Profile& prefix, Family family,
-                  double lo, double hi, const Target& target, const DofLimits& limits, Candidates& found) {
+void solve_family(const Step1Context& c, double d, const Profile& prefix, Family family, const Domain& domain,
+                  const Target& target, const DofLimits& limits, Candidates& found) {
   auto residual = [&](double x) { return family(c, x, nullptr); };
   double roots[kMaxRoots];
-  const int n = find_roots(residual, lo, hi, roots);
+  const int n = find_roots(residual, domain, roots);
   for (int r = 0; r < n; ++r) {
-    Profile p = prefix;
-    const std::size_t first = p.count;
-    if (std::isnan(family(c, roots[r], &p))) continue;
-    for (std::size_t k = first; k < p.count; ++k) p.segments[k].jerk *= d;
-    p.start = start;
-    // Validate the part after the brake against the limits; the whole profile must end on target.
-    Profile main;
-    main.start = prefix.count ? prefix.end() : start;
-    for (std::size_t k = first; k < p.count; ++k) main.push(p.segments[k].duration, p.segments[k].jerk);
-    if (valid_profile(main, target, limits)) found.add(p);
+    Profile m;
+    m.reset(c.s);
+    if (std::isnan(family(c, roots[r], &m))) continue;
+    add_candidate(prefix, m, d, target, limits, found);
   }
 }
 
-void step1_candidates(const State& start, const Profile& prefix, const State& s, double pf, double vf,
+void step1_candidates(const Profile& prefix, const State& s, double pf, double vf,
                       const DofLimits& l, Candidates& found) {
   const Target target{pf, vf, true};
   for (double d : {+1.0, -1.0}) {
@@ -525,20 +622,36 @@ void step1_candidates(const State& start, const Profile& prefix, const State& s,
     const State at_amax = integrate(c.s, J, t1_max);
     const double t2_max =
         std::max(0.0, (c.l.vmax - c.l.amax * c.l.amax / (2.0 * J) - at_amax.velocity) / c.l.amax);
-    solve_family(c, start, d, prefix, family_none, 0.0, t1_max, target, l, found);
-    solve_family(c, start, d, prefix, family_acc1, 0.0, t1_max, target, l, found);
-    solve_family(c, start, d, prefix, family_acc0, 0.0, t2_max, target, l, found);
-    solve_family(c, start, d, prefix, family_acc0_acc1, 0.0, t2_max, target, l, found);
-    Profile p = prefix;
-    const std::size_t first = p.count;
-    if (family_vel(c, p)) {
-      for (std::size_t k = first; k < p.count; ++k) p.segments[k].jerk *= d;
-      p.start = start;
-      Profile main;
-      main.start = s;
-      for (std::size_t k = first; k < p.count; ++k) main.push(p.segments[k].duration, p.segments[k].jerk);
-      if (valid_profile(main, target, l)) found.add(p);
+    const double a0 = c.s.acceleration, v0 = c.s.velocity, vf_m = c.vf;
+    const double amax = c.l.amax, amin = c.l.amin;
+    // After +J for t1: a1² + 2J v1 = a0² + 2J v0 + 4 a0 J t1 + 2 J² t1².
+    const double qa = 2.0 * J * J, qb = 4.0 * a0 * J, qc = a0 * a0 + 2.0 * J * v0;
+    {
+      // NONE: the tail's bottom acceleration u, u² = (a1² + 2J(v1 - vf))/2, within [amin, 0].
+      Domain dom = Domain::of(0.0, t1_max);
+      dom.require(qa, qb, qc - 2.0 * J * vf_m);
+      dom.require(-qa, -qb, 2.0 * amin * amin - (qc - 2.0 * J * vf_m));
+      solve_family(c, d, prefix, family_none, dom, target, l, found);
     }
+    {
+      // ACC1: the plateau at amin must have non-negative duration: v1 + a1²/(2J) >= vf + amin²/J.
+      Domain dom = Domain::of(0.0, t1_max);
+      dom.require(qa, qb, qc - 2.0 * J * vf_m - 2.0 * amin * amin);
+      solve_family(c, d, prefix, family_acc1, dom, target, l, found);
+    }
+    {
+      // ACC0 / ACC0_ACC1: v2 = v(amax) + amax t2 selects which tail is possible.
+      const double v_at = at_amax.velocity;
+      const double lo_none = (vf_m - amax * amax / (2.0 * J) - v_at) / amax;
+      const double hi_none = (vf_m - amax * amax / (2.0 * J) + amin * amin / J - v_at) / amax;
+      Domain dom = Domain::of(std::max(0.0, lo_none), std::min(t2_max, hi_none));
+      solve_family(c, d, prefix, family_acc0, dom, target, l, found);
+      Domain dom2 = Domain::of(std::max(0.0, hi_none), t2_max);
+      solve_family(c, d, prefix, family_acc0_acc1, dom2, target, l, found);
+    }
+    Profile m;
+    m.reset(c.s);
+    if (family_vel(c, m)) add_candidate(prefix, m, d, target, l, found);
   }
 }
 
@@ -575,9 +688,9 @@ double family_cruise(const Step2Context& c, double vc, Profile* out) {
   const State s3 = apply(c.s, first);
   const State e = apply(integrate({s3.position, vc, 0.0}, 0.0, t4), second);
   if (out) {
-    push(*out, first);
+    push(*out, first, vc);
     out->push(t4, 0.0);
-    push(*out, second);
+    push(*out, second, c.vf);
   }
   return e.position - c.pf;
 }
@@ -640,6 +753,7 @@ double family_udud(const Step2Context& c, double x, bool late, Profile* out) {
     out->push(y, -J);
     out->push(z, J);
     out->push(w, -J);
+    snap_tail(*out, c.vf);
   }
   return e.position - c.pf;
 }
@@ -651,30 +765,29 @@ struct Member {
 };
 
 Profile blend(const Profile& a, const Profile& b, double lambda) {
-  // Jerk λ·j_a(t) + (1-λ)·j_b(t) on the union of both breakpoint sets.
+  // Jerk λ·j_a(t) + (1-λ)·j_b(t) on the union of both breakpoint sets; the states at the
+  // breakpoints are the same convex combination of both members' exact states.
   Profile r;
-  r.start = a.start;
+  r.reset(a.start);
+  const double T = a.duration();
   std::size_t ia = 0, ib = 0;
-  double ra = a.count ? a.segments[0].duration : 0.0, rb = b.count ? b.segments[0].duration : 0.0;
-  while (ia < a.count || ib < b.count) {
+  double ta = a.count ? a.segments[0].duration : T, tb = b.count ? b.segments[0].duration : T;  // next breakpoints
+  double t = 0.0;
+  while (t < T && (ia < a.count || ib < b.count)) {
+    const double next = std::min(ia < a.count ? ta : T, ib < b.count ? tb : T);
     const double ja = ia < a.count ? a.segments[ia].jerk : 0.0;
     const double jb = ib < b.count ? b.segments[ib].jerk : 0.0;
-    double step;
-    if (ia >= a.count) {
-      step = rb;
-    } else if (ib >= b.count) {
-      step = ra;
-    } else {
-      step = std::min(ra, rb);
+    const State sa = a.at_time(next), sb = b.at_time(next);
+    const State mix{lambda * sa.position + (1.0 - lambda) * sb.position,
+                    lambda * sa.velocity + (1.0 - lambda) * sb.velocity,
+                    lambda * sa.acceleration + (1.0 - lambda) * sb.acceleration};
+    if (next > t && !r.push(next - t, lambda * ja + (1.0 - lambda) * jb, mix)) break;
+    t = next;
+    if (ia < a.count && ta <= t) {
+      if (++ia < a.count) ta += a.segments[ia].duration;
     }
-    if (!r.push(step, lambda * ja + (1.0 - lambda) * jb)) break;
-    if (ia < a.count) {
-      ra -= step;
-      if (ra <= 0.0 && ++ia < a.count) ra = a.segments[ia].duration;
-    }
-    if (ib < b.count) {
-      rb -= step;
-      if (rb <= 0.0 && ++ib < b.count) rb = b.segments[ib].duration;
+    if (ib < b.count && tb <= t) {
+      if (++ib < b.count) tb += b.segments[ib].duration;
     }
   }
   return r;
@@ -688,10 +801,10 @@ bool time_optimal_position(const State& start, double pf, double vf, const DofLi
                            BlockedIntervals& blocked) {
   blocked = {};
   Profile prefix;
-  prefix.start = start;
+  prefix.reset(start);
   const State s = brake(start, l, prefix, true);
   Candidates found;
-  step1_candidates(start, prefix, s, pf, vf, l, found);
+  step1_candidates(prefix, s, pf, vf, l, found);
   if (found.count == 0) return false;
   double durations[Candidates::kMax];
   int index[Candidates::kMax];
@@ -706,7 +819,7 @@ bool time_optimal_position(const State& start, double pf, double vf, const DofLi
 
 bool fixed_time_position(const State& start, double pf, double vf, const DofLimits& l, double T, Profile& profile) {
   Profile prefix;
-  prefix.start = start;
+  prefix.reset(start);
   const State s = brake(start, l, prefix, true);
   const double t_brake = prefix.duration();
   const double Tm = T - t_brake;
@@ -716,28 +829,28 @@ bool fixed_time_position(const State& start, double pf, double vf, const DofLimi
   // Members of duration T found along the way, for blending when no member hits the target.
   Member below{}, above{};
   bool have_below = false, have_above = false;
-  auto consider = [&](const Profile& main_mirrored, double d) -> bool {
-    Profile p = prefix;
-    for (std::size_t k = 0; k < main_mirrored.count; ++k) {
-      p.push(main_mirrored.segments[k].duration, d * main_mirrored.segments[k].jerk);
-    }
-    p.start = start;
+  // Members are compared after the brake (which both share); the brake is prepended at the end.
+  auto finish = [&](const Profile& main) {
+    profile = prefix;
+    append_mirrored(profile, main, 1.0);
+  };
+  auto consider = [&](const Profile& member_mirrored, double d) -> bool {
     Profile main;
-    main.start = s;
-    for (std::size_t k = prefix.count; k < p.count; ++k) main.push(p.segments[k].duration, p.segments[k].jerk);
+    main.reset(s);
+    append_mirrored(main, member_mirrored, d);
     const Target loose{pf, vf, false};
     if (!valid_profile(main, loose, l)) return false;
-    const double pe = p.end().position;
+    const double pe = main.end().position;
     if (std::abs(pe - pf) <= 1e-8 * std::max(1.0, std::abs(pf))) {
-      profile = p;
+      finish(main);
       return true;
     }
     if (pe < pf && (!have_below || pe > below.end_position)) {
-      below = {p, pe};
+      below = {main, pe};
       have_below = true;
     }
     if (pe > pf && (!have_above || pe < above.end_position)) {
-      above = {p, pe};
+      above = {main, pe};
       have_above = true;
     }
     return false;
@@ -752,6 +865,7 @@ bool fixed_time_position(const State& start, double pf, double vf, const DofLimi
       const int n = find_roots(residual, c.l.vmin, c.l.vmax, roots);
       for (int r = 0; r < n; ++r) {
         Profile m;
+        m.reset(c.s);
         if (std::isnan(family_cruise(c, roots[r], &m))) continue;
         if (consider(m, d)) return true;
       }
@@ -762,6 +876,7 @@ bool fixed_time_position(const State& start, double pf, double vf, const DofLimi
       const int n = find_roots(residual, 0.0, x_max, roots);
       for (int r = 0; r < n; ++r) {
         Profile m;
+        m.reset(c.s);
         if (std::isnan(family_udud(c, roots[r], late, &m))) continue;
         if (consider(m, d)) return true;
       }
@@ -775,24 +890,22 @@ bool fixed_time_position(const State& start, double pf, double vf, const DofLimi
       if (d > 0) {
         const double vc = c.l.vmin + (c.l.vmax - c.l.vmin) * k / kSamples;
         Profile m;
+        m.reset(c.s);
         if (!std::isnan(family_cruise(c, vc, &m)) && consider(m, d)) return true;
       }
       const double x_max = std::max(0.0, std::min(Tm, (c.l.amax - c.s.acceleration) / c.l.jerk));
       for (bool late : {false, true}) {
         Profile m;
+        m.reset(c.s);
         if (!std::isnan(family_udud(c, x_max * k / kSamples, late, &m)) && consider(m, d)) return true;
       }
     }
   }
   if (have_below && have_above) {
     const double lambda = (pf - below.end_position) / (above.end_position - below.end_position);
-    Profile p = blend(above.profile, below.profile, lambda);
-    Profile main;
-    main.start = s;
-    // Brake segments are shared by both members, so the blend starts with them unchanged.
-    for (std::size_t k = prefix.count; k < p.count; ++k) main.push(p.segments[k].duration, p.segments[k].jerk);
+    const Profile main = blend(above.profile, below.profile, lambda);
     if (valid_profile(main, target, l)) {
-      profile = p;
+      finish(main);
       return true;
     }
   }
@@ -800,16 +913,15 @@ bool fixed_time_position(const State& start, double pf, double vf, const DofLimi
 }
 
 bool time_optimal_velocity(const State& start, double vf, const DofLimits& l, Profile& profile) {
-  profile = {};
-  profile.start = start;
+  profile.reset(start);
   const State s = brake(start, l, profile, false);
-  push(profile, velocity_change(s.velocity, s.acceleration, vf, l));
+  push(profile, velocity_change(s.velocity, s.acceleration, vf, l), vf);
   return true;
 }
 
 bool fixed_time_velocity(const State& start, double vf, const DofLimits& l, double T, Profile& profile) {
   Profile prefix;
-  prefix.start = start;
+  prefix.reset(start);
   const State s = brake(start, l, prefix, false);
   const double Tm = T - prefix.duration();
   if (Tm < 0.0) return false;
@@ -827,6 +939,7 @@ bool fixed_time_velocity(const State& start, double vf, const DofLimits& l, doub
       out->push(t1, j1);
       out->push(t2, 0.0);
       out->push(t3, j3);
+      out->snap_end({out->end().position, vf, 0.0});
     }
     return e.velocity - vf;
   };
@@ -837,7 +950,7 @@ bool fixed_time_velocity(const State& start, double vf, const DofLimits& l, doub
   int best = -1;
   for (int r = 0; r < n; ++r) {
     Profile m;
-    m.start = s;
+    m.reset(s);
     if (std::isnan(build(roots[r], &m))) continue;
     const Target target{0.0, vf, false};
     if (!valid_profile(m, target, {INFINITY, -INFINITY, l.amax, l.amin, l.jerk})) continue;
@@ -846,7 +959,6 @@ bool fixed_time_velocity(const State& start, double vf, const DofLimits& l, doub
   if (best < 0) return false;
   profile = prefix;
   build(roots[best], &profile);
-  profile.start = start;
   return true;
 }
 

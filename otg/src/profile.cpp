@@ -13,31 +13,30 @@ double Profile::duration() const {
 
 bool Profile::push(double duration, double jerk) {
   if (!(duration > 0.0)) return true;
+  return push(duration, jerk, integrate(end(), jerk, duration));
+}
+
+bool Profile::push(double duration, double jerk, const State& exact_end) {
+  if (!(duration > 0.0)) return true;
   if (count == kMaxSegments) return false;
-  segments[count++] = {duration, jerk};
+  segments[count] = {duration, jerk};
+  ends[count] = exact_end;
+  ++count;
   return true;
 }
 
 State Profile::at_time(double t, double* jerk) const {
-  State s = start;
   double elapsed = 0.0;
   for (std::size_t k = 0; k < count; ++k) {
     const Segment& seg = segments[k];
     if (t <= elapsed + seg.duration) {
       if (jerk) *jerk = seg.jerk;
-      return integrate(s, seg.jerk, std::max(0.0, t - elapsed));
+      return integrate(k ? ends[k - 1] : start, seg.jerk, std::max(0.0, t - elapsed));
     }
-    s = integrate(s, seg.jerk, seg.duration);
     elapsed += seg.duration;
   }
   if (jerk) *jerk = 0.0;
-  return integrate(s, 0.0, std::max(0.0, t - elapsed));
-}
-
-State Profile::end() const {
-  State s = start;
-  for (std::size_t k = 0; k < count; ++k) s = integrate(s, segments[k].jerk, segments[k].duration);
-  return s;
+  return integrate(end(), 0.0, std::max(0.0, t - elapsed));
 }
 
 PositionExtrema Profile::position_extrema() const {
@@ -80,7 +79,7 @@ PositionExtrema Profile::position_extrema() const {
         consider(integrate(s, seg.jerk, roots[r]).position, elapsed + roots[r]);
       }
     }
-    s = integrate(s, seg.jerk, seg.duration);
+    s = ends[k];
     elapsed += seg.duration;
     consider(s.position, elapsed);
   }

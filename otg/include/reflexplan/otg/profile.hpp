@@ -44,21 +44,38 @@ struct PositionExtrema {
 /// A per-DOF profile: `count` constant-jerk segments applied one after another from `start`.
 /// Time-optimal profiles have at most 2 recovery (Variant B) segments plus 7; blended
 /// time-synchronized profiles may have more, hence the headroom.
+///
+/// The state at the end of every segment is stored, not re-derived by summing: where a segment is
+/// meant to end exactly at zero acceleration or at a limit velocity, that exact state is kept, so
+/// that rounding in the segment durations does not grow quadratically over a long cruise.
 struct Profile {
   static constexpr std::size_t kMaxSegments = 24;
 
-  State start;
+  State start;  ///< set before pushing segments (or use reset)
   std::array<Segment, kMaxSegments> segments{};
+  std::array<State, kMaxSegments> ends{};  ///< state at the end of segment k
   std::size_t count = 0;
 
+  /// Clears the segments and sets the start state.
+  void reset(const State& s) {
+    start = s;
+    count = 0;
+  }
   /// Sum of the segment durations (s).
   double duration() const;
-  /// Appends a segment; segments of zero duration are dropped. Returns false when full.
+  /// Appends a segment, integrating its end state; segments of zero duration are dropped.
+  /// Returns false when full.
   bool push(double duration, double jerk);
+  /// Appends a segment with a given exact end state.
+  bool push(double duration, double jerk, const State& exact_end);
+  /// Replaces the end state of the last segment by the exact state it is meant to reach.
+  void snap_end(const State& exact) {
+    if (count > 0) ends[count - 1] = exact;
+  }
   /// State at time t (s from the start); beyond the end, the motion continues with zero jerk.
   State at_time(double t, double* jerk = nullptr) const;
   /// The state at the end of the last segment.
-  State end() const;
+  State end() const { return count ? ends[count - 1] : start; }
   /// Exact position extrema over [0, duration()] (from the roots of the velocity per segment).
   PositionExtrema position_extrema() const;
 };
