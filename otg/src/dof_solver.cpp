@@ -16,8 +16,6 @@
 #include <array>
 #include <cmath>
 #include <limits>
-#include <cstdio>
-#include <cstdlib>
 
 namespace reflexplan::otg::detail {
 
@@ -285,6 +283,9 @@ bool valid_profile(const Profile& p, const Target& target, const DofLimits& l) {
   // back inside (the brake stops early so as not to overshoot the opposite limit). Until it is
   // inside, the velocity must only move towards the limits.
   State s = p.start;
+  // The largest position magnitude along the profile: the scale of its rounding errors.
+  double magnitude = std::max(std::abs(s.position), std::abs(target.position));
+  double span = 0.0;  // the scale of the displacement itself
   bool returning = s.velocity > l.vmax + vtol_hi || s.velocity < l.vmin - vtol_lo;
   double worst = s.velocity;
   auto velocity_ok = [&](double v) {
@@ -311,22 +312,31 @@ bool valid_profile(const Profile& p, const Target& target, const DofLimits& l) {
     // Stored end states may only correct rounding of the integrated ones.
     const State e = integrate(s, seg.jerk, seg.duration);
     const State& stored = p.ends[k];
-    const double scale = 1e-9 * (1.0 + seg.duration);
-    if (std::abs(e.acceleration - stored.acceleration) > scale * std::max(1.0, std::abs(l.amax) + l.jerk) ||
-        std::abs(e.velocity - stored.velocity) > scale * std::max(1.0, std::abs(s.velocity) + std::abs(e.velocity)) ||
-        std::abs(e.position - stored.position) > scale * std::max(1.0, std::abs(s.position) + std::abs(e.position))) {
+    const double t = seg.duration;
+    const double amag = std::max(std::abs(s.acceleration), std::abs(e.acceleration));
+    const double vmag = std::max(std::abs(s.velocity), std::abs(e.velocity));
+    if (std::abs(e.acceleration - stored.acceleration) > 1e-12 * std::max({1.0, amag, l.jerk * t}) ||
+        std::abs(e.velocity - stored.velocity) > 1e-11 * std::max({1.0, vmag, amag * t, l.jerk * t * t}) ||
+        std::abs(e.position - stored.position) >
+            1e-11 * std::max({1.0, std::abs(s.position), std::abs(e.position), vmag * t, amag * t * t})) {
       return false;
     }
+    magnitude = std::max(magnitude, std::abs(stored.position));
+    span += vmag * t + amag * t * t;
     s = stored;
     if (!velocity_ok(s.velocity) || s.acceleration > l.amax + atol_hi || s.acceleration < l.amin - atol_lo) {
       return false;
     }
   }
-  if (std::abs(s.acceleration) > 1e-10 * std::max(1.0, std::max(l.amax, -l.amin)) * 1e-0) return false;
+  // The end state: the accuracy, and no more than rounding of the profile's own scale, so that
+  // a near miss of a tiny motion is not taken for a solution.
+  if (std::abs(s.acceleration) > 1e-10) return false;
   if (std::abs(s.velocity - target.velocity) > 1e-8 * std::max(1.0, std::abs(target.velocity))) return false;
-  if (target.check_position &&
-      std::abs(s.position - target.position) > 1e-8 * std::max(1.0, std::abs(target.position))) {
-    return false;
+  if (target.check_position) {
+    const double miss = std::abs(s.position - target.position);
+    if (miss > 1e-8 * std::max(1.0, std::abs(target.position)) || miss > 1e-11 * span + 1e-14 * magnitude + 1e-300) {
+      return false;
+    }
   }
   return true;
 }
