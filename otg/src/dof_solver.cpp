@@ -827,6 +827,54 @@ bool time_optimal_position(const State& start, double pf, double vf, const DofLi
   return true;
 }
 
+namespace {
+
+// The last resort of Step 2: reach (q, vf) time-optimally and cruise at vf for the time left, with
+// q chosen so that the cruise ends at pf exactly at T. Every member is valid (a Step 1 profile and a
+// cruise within the limits), so where the cruise time τ + t_min(pf - vf τ) = T has a root the
+// synchronization succeeds. Bisection on τ, bounded.
+bool arrive_then_cruise(const State& start, double pf, double vf, const DofLimits& l, double T, Profile& profile) {
+  BlockedIntervals ignored;
+  Profile p;
+  auto excess = [&](double tau, Profile* out) {
+    Profile& q = out ? *out : p;
+    if (!time_optimal_position(start, pf - vf * tau, vf, l, q, ignored)) return kNaN;
+    return T - tau - q.duration();
+  };
+  double lo = 0.0, hi = T;
+  double f_lo = excess(lo, nullptr);
+  if (std::isnan(f_lo) || f_lo < 0.0) return false;
+  if (vf != 0.0) {
+    double f_hi = excess(hi, nullptr);
+    if (std::isnan(f_hi)) return false;
+    for (int it = 0; it < 100 && hi - lo > 1e-15 * std::max(1.0, T); ++it) {
+      const double mid = 0.5 * (lo + hi);
+      const double f = excess(mid, nullptr);
+      if (std::isnan(f)) return false;
+      if (f >= 0.0) {
+        lo = mid;
+        f_lo = f;
+      } else {
+        hi = mid;
+      }
+    }
+  }
+  // At lo the arrival is no later than T - lo; the cruise takes up exactly the rest.
+  Profile arrive;
+  const double f = excess(lo, &arrive);
+  if (std::isnan(f)) return false;
+  const double tau = T - arrive.duration();
+  const State e = arrive.end();
+  arrive.push(tau, 0.0, {e.position + vf * tau, vf, 0.0});
+  // The arrival is a validated Step 1 profile and the cruise is within the limits; the end must
+  // still be on target after the bisection.
+  if (std::abs(arrive.end().position - pf) > 1e-8 * std::max(1.0, std::abs(pf))) return false;
+  profile = arrive;
+  return true;
+}
+
+}  // namespace
+
 bool fixed_time_position(const State& start, double pf, double vf, const DofLimits& l, double T, Profile& profile) {
   Profile prefix;
   prefix.reset(start);
@@ -919,7 +967,7 @@ bool fixed_time_position(const State& start, double pf, double vf, const DofLimi
       return true;
     }
   }
-  return false;
+  return arrive_then_cruise(start, pf, vf, l, T, profile);
 }
 
 bool time_optimal_velocity(const State& start, double vf, const DofLimits& l, Profile& profile) {
