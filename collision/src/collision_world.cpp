@@ -1,0 +1,396 @@
+#include "reflexplan/collision/collision_world.hpp"
+
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include <fcl/geometry/bvh/BVH_model.h>
+#include <fcl/geometry/octree/octree.h>
+#include <fcl/geometry/shape/box.h>
+#include <fcl/geometry/shape/cylinder.h>
+#include <fcl/geometry/shape/sphere.h>
+#include <fcl/math/bv/OBBRSS.h>
+#include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/collision_object.h>
+#include <fcl/narrowphase/distance.h>
+
+namespace reflexplan::collision {
+
+namespace {
+
+using Object = fcl::CollisionObjectd;
+using GeometryPtr = std::shared_ptr<fcl::CollisionGeometryd>;
+
+// FCL geometry of one collision element grown by `pad` (meshes are never grown).
+GeometryPtr make_geometry(const Geometry& g, double pad) {
+  return std::visit(
+      [&](const auto& s) -> GeometryPtr {
+        using T = std::decay_t<decltype(s)>;
+        if constexpr (std::is_same_v<T, BoxGeometry>) {
+          return std::make_shared<fcl::Boxd>(s.size.x() + 2 * pad, s.size.y() + 2 * pad, s.size.z() + 2 * pad);
+        } else if constexpr (std::is_same_v<T, SphereGeometry>) {
+          return std::make_shared<fcl::Sphered>(s.radius + pad);
+        } else if constexpr (std::is_same_v<T, CylinderGeometry>) {
+          return std::make_shared<fcl::Cylinderd>(s.radius + pad, s.length + 2 * pad);
+        } else {
+          return s.bvh;  // may be null when meshes were not loaded
+        }
+      },
+      g);
+}
+
+bool collide(const Object& a, const Object& b) {
+  fcl::CollisionRequestd request(1, false);
+  fcl::CollisionResultd result;
+  fcl::collide(&a, &b, request, result);
+  return result.isCollision();
+}
+
+struct DistanceAnswer {
+  double distance;
+  Eigen::Vector3d p_a, p_b;
+};
+
+DistanceAnswer distance(const Object& a, const Object& b) {
+  fcl::DistanceRequestd request(true);
+  request.gjk_solver_type = fcl::GST_LIBCCD;
+  fcl::DistanceResultd result;
+  fcl::distance(&a, &b, request, result);
+  return {result.min_distance, result.nearest_points[0], result.nearest_points[1]};
+}
+
+}  // namespace
+
+// One collision element of one link, in three paddings (shared geometry where equal).
+struct Body {
+  int link;
+  Eigen::Isometry3d X_LG;
+  bool is_mesh;
+  std::unique_ptr<Object> raw;   // unpadded, for clearance and mesh padding by distance
+  std::unique_ptr<Object> env;   // grown by padding (== raw for meshes / zero padding)
+  std::unique_ptr<Object> self;  // grown by self_padding
+};
+
+struct Obstacle {
+  int id;
+  std::unique_ptr<Object> object;
+};
+
+struct CollisionWorld::Impl {
+  std::vector<Body> bodies;
+  std::vector<std::pair<int, int>> self_pairs;  // body indices, links not allowed to touch
+  std::shared_ptr<const octomap::OcTree> tree;
+  std::shared_ptr<fcl::OcTreed> fcl_tree;
+  std::unique_ptr<Object> map_object;
+  std::vector<Obstacle> obstacles;
+  int next_obstacle = 0;
+};
+
+std::string CollisionReport::describe(const RobotModel& model) const {
+  const auto link_name = [&](int l) {
+    return l >= 0 && static_cast<std::size_t>(l) < model.link_count() ? "link '" + model.links()[static_cast<std::size_t>(l)].name + "'"
+                                                                     : std::string("link ?");
+  };
+  switch (kind) {
+    case ContactKind::kNone: return "no collision";
+    case ContactKind::kSelf: return link_name(link) + " vs " + link_name(other_link);
+    case ContactKind::kMap: return link_name(link) + " vs map";
+    case ContactKind::kObstacle: return link_name(link) + " vs obstacle " + std::to_string(obstacle);
+  }
+  return "?";
+}
+
+CollisionWorld::CollisionWorld(std::shared_ptr<const RobotModel> model, const CollisionWorldOptions& options,
+                               std::shared_ptr<const AllowedCollisionMatrix> acm)
+    : model_(std::move(model)), options_(options), impl_(std::make_unique<Impl>()) {
+  if (!model_) throw std::invalid_argument("CollisionWorld: null robot model");
+  if (!(options_.padding >= 0.0) || !std::isfinite(options_.padding))
+    throw std::invalid_argument("CollisionWorld: padding must be finite and >= 0");
+  if (!(options_.self_padding >= 0.0) || !std::isfinite(options_.self_padding))
+    throw std::invalid_argument("CollisionWorld: self_padding must be finite and >= 0");
+  const RobotModel& m = *model_;
+  X_WL_.assign(m.link_count(), Eigen::Isometry3d::Identity());
+  q_buffer_.assign(m.dof(), 0.0);
+  for (std::size_t l = 0; l < m.link_count(); ++l) {
+    for (const CollisionElement& c : m.links()[l].collisions) {
+      GeometryPtr raw = make_geometry(c.geometry, 0.0);
+      if (!raw) continue;  // mesh not loaded
+      Body b;
+      b.link = static_cast<int>(l);
+      b.X_LG = c.X_LG;
+      b.is_mesh = std::holds_alternative<MeshGeometry>(c.geometry);
+      b.raw = std::make_unique<Object>(raw);
+      b.env = std::make_unique<Object>(b.is_mesh || options_.padding == 0.0 ? raw : make_geometry(c.geometry, options_.padding));
+      b.self = std::make_unique<Object>(b.is_mesh || options_.self_padding == 0.0 ? raw : make_geometry(c.geometry, options_.self_padding));
+      impl_->bodies.push_back(std::move(b));
+    }
+  }
+  if (acm) {
+    if (acm->size() != m.link_count()) throw std::invalid_argument("CollisionWorld: ACM size does not match the model");
+    acm_ = std::move(acm);
+  } else {
+    auto computed = std::make_shared<AllowedCollisionMatrix>(m.link_count());
+    for (std::size_t a = 0; a < m.link_count(); ++a)
+      for (std::size_t b = a + 1; b < m.link_count(); ++b)
+        if (m.adjacent(a, b)) computed->allow(a, b);
+    for (const auto& [na, nb] : options_.allowed_pairs) {
+      const auto a = m.link_index(na), b = m.link_index(nb);
+      if (!a) throw std::invalid_argument("CollisionWorld: allowed pair names unknown link '" + na + "'");
+      if (!b) throw std::invalid_argument("CollisionWorld: allowed pair names unknown link '" + nb + "'");
+      computed->allow(*a, *b);
+    }
+    // Sample configurations: pairs in collision always or never are excluded.
+    const std::size_t n = m.link_count();
+    std::vector<std::size_t> hits(n * n, 0);
+    std::mt19937_64 rng(options_.acm_seed);
+    std::vector<double> q(m.dof());
+    const std::size_t samples = options_.acm_samples;
+    std::vector<std::pair<int, int>> candidates;
+    for (std::size_t i = 0; i < impl_->bodies.size(); ++i)
+      for (std::size_t k = i + 1; k < impl_->bodies.size(); ++k) {
+        const int la = impl_->bodies[i].link, lb = impl_->bodies[k].link;
+        if (la != lb && !computed->allowed(static_cast<std::size_t>(la), static_cast<std::size_t>(lb)))
+          candidates.emplace_back(static_cast<int>(i), static_cast<int>(k));
+      }
+    for (std::size_t s = 0; s < samples; ++s) {
+      for (std::size_t j = 0; j < m.dof(); ++j) {
+        const JointLimits& lim = m.limits()[j];
+        const double lo = std::isfinite(lim.lower) ? lim.lower : -M_PI;
+        const double hi = std::isfinite(lim.upper) ? lim.upper : M_PI;
+        q[j] = std::uniform_real_distribution<double>(lo, hi)(rng);
+      }
+      update_poses(q);
+      std::vector<bool> pair_hit(n * n, false);
+      for (const auto& [i, k] : candidates) {
+        const Body& a = impl_->bodies[static_cast<std::size_t>(i)];
+        const Body& b = impl_->bodies[static_cast<std::size_t>(k)];
+        const std::size_t key = static_cast<std::size_t>(a.link) * n + static_cast<std::size_t>(b.link);
+        if (pair_hit[key]) continue;
+        if (collide(*a.self, *b.self)) pair_hit[key] = true;
+      }
+      for (std::size_t key = 0; key < n * n; ++key) hits[key] += pair_hit[key] ? 1 : 0;
+    }
+    for (std::size_t a = 0; a < n; ++a)
+      for (std::size_t b = a + 1; b < n; ++b) {
+        const std::size_t h = hits[a * n + b] + hits[b * n + a];
+        if (samples > 0 && (h == samples || (options_.exclude_never_colliding && h == 0))) computed->allow(a, b);
+      }
+    acm_ = std::move(computed);
+  }
+  for (std::size_t i = 0; i < impl_->bodies.size(); ++i)
+    for (std::size_t k = i + 1; k < impl_->bodies.size(); ++k) {
+      const int la = impl_->bodies[i].link, lb = impl_->bodies[k].link;
+      if (la != lb && !acm_->allowed(static_cast<std::size_t>(la), static_cast<std::size_t>(lb)))
+        impl_->self_pairs.emplace_back(static_cast<int>(i), static_cast<int>(k));
+    }
+}
+
+CollisionWorld::~CollisionWorld() = default;
+
+void CollisionWorld::set_map(std::shared_ptr<const octomap::OcTree> tree) {
+  impl_->tree = std::move(tree);
+  if (!impl_->tree) {
+    impl_->fcl_tree.reset();
+    impl_->map_object.reset();
+    return;
+  }
+  impl_->fcl_tree = std::make_shared<fcl::OcTreed>(impl_->tree);
+  impl_->map_object = std::make_unique<Object>(impl_->fcl_tree);
+}
+
+int CollisionWorld::add_obstacle(const maps::Primitive& p) {
+  maps::validate(p, "obstacle");
+  GeometryPtr g = std::visit(
+      [](const auto& s) -> GeometryPtr {
+        using T = std::decay_t<decltype(s)>;
+        if constexpr (std::is_same_v<T, maps::Box>) return std::make_shared<fcl::Boxd>(s.size.x, s.size.y, s.size.z);
+        else if constexpr (std::is_same_v<T, maps::Sphere>) return std::make_shared<fcl::Sphered>(s.radius);
+        else return std::make_shared<fcl::Cylinderd>(s.radius, s.length);
+      },
+      p.shape);
+  fcl::Transform3d X = fcl::Transform3d::Identity();
+  X.linear() = Eigen::Quaterniond(p.pose.orientation.w, p.pose.orientation.x, p.pose.orientation.y, p.pose.orientation.z)
+                   .toRotationMatrix();
+  X.translation() = Eigen::Vector3d(p.pose.position.x, p.pose.position.y, p.pose.position.z);
+  auto object = std::make_unique<Object>(g, X);
+  object->computeAABB();
+  const int id = impl_->next_obstacle++;
+  impl_->obstacles.push_back({id, std::move(object)});
+  return id;
+}
+
+void CollisionWorld::clear_obstacles() { impl_->obstacles.clear(); }
+
+bool CollisionWorld::within_limits(std::span<const double> q) const {
+  if (q.size() != model_->dof()) return false;
+  for (std::size_t j = 0; j < q.size(); ++j) {
+    const JointLimits& l = model_->limits()[j];
+    if (!(q[j] >= l.lower && q[j] <= l.upper)) return false;
+  }
+  return true;
+}
+
+void CollisionWorld::update_poses(std::span<const double> q) {
+  if (q.size() != model_->dof())
+    throw std::invalid_argument("CollisionWorld: q has " + std::to_string(q.size()) + " values, robot '" +
+                                model_->name() + "' has " + std::to_string(model_->dof()) + " actuated joints");
+  model_->forward_kinematics(q, X_WL_);
+  for (Body& b : impl_->bodies) {
+    const fcl::Transform3d X = X_WL_[static_cast<std::size_t>(b.link)] * b.X_LG;
+    b.raw->setTransform(X);
+    b.raw->computeAABB();
+    if (b.env.get() != b.raw.get()) {
+      b.env->setTransform(X);
+      b.env->computeAABB();
+    }
+    b.self->setTransform(X);
+    b.self->computeAABB();
+  }
+}
+
+CollisionReport CollisionWorld::check(std::span<const double> q) {
+  CollisionReport r = check_environment(q);
+  if (r.collision()) return r;
+  // poses are current: run the self pairs directly
+  for (const auto& [i, k] : impl_->self_pairs) {
+    const Body& a = impl_->bodies[static_cast<std::size_t>(i)];
+    const Body& b = impl_->bodies[static_cast<std::size_t>(k)];
+    if (!a.self->getAABB().overlap(b.self->getAABB()) && !(a.is_mesh || b.is_mesh)) continue;
+    bool hit;
+    if ((a.is_mesh || b.is_mesh) && options_.self_padding > 0.0)
+      hit = distance(*a.raw, *b.raw).distance < 2.0 * options_.self_padding;
+    else
+      hit = collide(*a.self, *b.self);
+    if (hit) return {ContactKind::kSelf, a.link, b.link, -1};
+  }
+  return {};
+}
+
+CollisionReport CollisionWorld::check_self(std::span<const double> q) {
+  update_poses(q);
+  for (const auto& [i, k] : impl_->self_pairs) {
+    const Body& a = impl_->bodies[static_cast<std::size_t>(i)];
+    const Body& b = impl_->bodies[static_cast<std::size_t>(k)];
+    bool hit;
+    if ((a.is_mesh || b.is_mesh) && options_.self_padding > 0.0)
+      hit = distance(*a.raw, *b.raw).distance < 2.0 * options_.self_padding;
+    else
+      hit = a.self->getAABB().overlap(b.self->getAABB()) && collide(*a.self, *b.self);
+    if (hit) return {ContactKind::kSelf, a.link, b.link, -1};
+  }
+  return {};
+}
+
+CollisionReport CollisionWorld::check_environment(std::span<const double> q) {
+  update_poses(q);
+  const double pad = options_.padding;
+  for (const Body& b : impl_->bodies) {
+    if (impl_->map_object) {
+      bool hit = collide(*b.env, *impl_->map_object);
+      if (!hit && b.is_mesh && pad > 0.0) hit = distance(*b.raw, *impl_->map_object).distance < pad;
+      if (hit) return {ContactKind::kMap, b.link, -1, -1};
+    }
+    for (const Obstacle& o : impl_->obstacles) {
+      fcl::AABBd grown = b.env->getAABB();
+      if (b.is_mesh && pad > 0.0) {
+        grown.min_ -= Eigen::Vector3d::Constant(pad);
+        grown.max_ += Eigen::Vector3d::Constant(pad);
+      }
+      if (!grown.overlap(o.object->getAABB())) continue;
+      bool hit = collide(*b.env, *o.object);
+      if (!hit && b.is_mesh && pad > 0.0) hit = distance(*b.raw, *o.object).distance < pad;
+      if (hit) return {ContactKind::kObstacle, b.link, -1, o.id};
+    }
+  }
+  return {};
+}
+
+Clearance CollisionWorld::clearance(std::span<const double> q) {
+  update_poses(q);
+  Clearance best;
+  best.distance = std::numeric_limits<double>::infinity();
+  const auto consider = [&](const Body& b, const Object& env, int obstacle) {
+    DistanceAnswer d = distance(*b.raw, env);
+    if (d.distance <= 0.0 || collide(*b.raw, env)) {
+      // touching or penetrating: FCL's distance is not meaningful; report 0 at the link
+      if (best.distance > 0.0 || best.link < 0) {
+        best = {0.0, b.link, obstacle, d.p_a, d.p_b};
+      }
+      return;
+    }
+    if (d.distance < best.distance) best = {d.distance, b.link, obstacle, d.p_a, d.p_b};
+  };
+  for (const Body& b : impl_->bodies) {
+    if (impl_->map_object) consider(b, *impl_->map_object, -1);
+    for (const Obstacle& o : impl_->obstacles) consider(b, *o.object, o.id);
+  }
+  return best;
+}
+
+SweepReport CollisionWorld::check_segment(std::span<const double> q_a, std::span<const double> q_b) {
+  const std::size_t n = model_->dof();
+  if (q_a.size() != n || q_b.size() != n)
+    throw std::invalid_argument("check_segment: configurations must have " + std::to_string(n) + " values");
+  const double step = options_.self_padding > 0.0 ? std::min(options_.padding, options_.self_padding) : options_.padding;
+  if (!(step > 0.0)) throw std::invalid_argument("check_segment: a certified sweep needs padding > 0");
+  const double d = model_->max_displacement(q_a, q_b);
+  if (!std::isfinite(d)) throw std::invalid_argument("check_segment: unbounded motion (infinite prismatic travel)");
+  const std::size_t intervals = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(d / step)));
+  SweepReport report;
+  report.step_displacement = d / static_cast<double>(intervals);
+  report.self_collision_certified = options_.self_padding > 0.0;
+  for (std::size_t i = 0; i <= intervals; ++i) {
+    const double s = static_cast<double>(i) / static_cast<double>(intervals);
+    for (std::size_t j = 0; j < n; ++j) q_buffer_[j] = q_a[j] + s * (q_b[j] - q_a[j]);
+    ++report.samples;
+    const CollisionReport c = check(q_buffer_);
+    if (c.collision()) {
+      report.collision_free = false;
+      report.time = s;
+      report.contact = c;
+      return report;
+    }
+  }
+  return report;
+}
+
+SweepReport CollisionWorld::check_trajectory(const Motion& motion, double t0, double t1,
+                                             std::span<const double> max_speed) {
+  const std::size_t n = model_->dof();
+  std::vector<double> speed(n);
+  for (std::size_t j = 0; j < n; ++j) speed[j] = max_speed.empty() ? model_->limits()[j].velocity : max_speed[j];
+  if (!max_speed.empty() && max_speed.size() != n)
+    throw std::invalid_argument("check_trajectory: max_speed must have " + std::to_string(n) + " values");
+  if (!(t1 >= t0)) throw std::invalid_argument("check_trajectory: needs t1 >= t0");
+  const double step = options_.self_padding > 0.0 ? std::min(options_.padding, options_.self_padding) : options_.padding;
+  if (!(step > 0.0)) throw std::invalid_argument("check_trajectory: a certified sweep needs padding > 0");
+  // Fastest any point can move (m/s) under the speed bound.
+  double rate = 0.0;
+  for (std::size_t l = 0; l < model_->link_count(); ++l) {
+    double s = 0.0;
+    for (std::size_t j = 0; j < n; ++j) s += model_->motion_bound(l, j) * std::abs(speed[j]);
+    rate = std::max(rate, s);
+  }
+  if (!std::isfinite(rate)) throw std::invalid_argument("check_trajectory: unbounded point speed");
+  const double duration = t1 - t0;
+  const std::size_t intervals =
+      rate == 0.0 ? 1 : std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(duration * rate / step)));
+  SweepReport report;
+  report.step_displacement = rate * duration / static_cast<double>(intervals);
+  report.self_collision_certified = options_.self_padding > 0.0;
+  for (std::size_t i = 0; i <= intervals; ++i) {
+    const double t = i == intervals ? t1 : t0 + duration * static_cast<double>(i) / static_cast<double>(intervals);
+    motion(t, q_buffer_);
+    ++report.samples;
+    const CollisionReport c = check(q_buffer_);
+    if (c.collision()) {
+      report.collision_free = false;
+      report.time = t;
+      report.contact = c;
+      return report;
+    }
+  }
+  return report;
+}
+
+}  // namespace reflexplan::collision
