@@ -174,6 +174,18 @@ int find_roots(F& f, double lo, double hi, double* roots) {
     }
     if (fa != 0.0 && fb != 0.0 && ((fa > 0) != (fb > 0))) add(refine_root(f, xs[k], xs[k + 1], fa, fb));
   }
+  // A pair of roots inside the first or last cell: |f| smallest at the interval's end.
+  for (int k : {0, kGrid - 1}) {
+    const int nb = k == 0 ? 1 : kGrid - 2;
+    if (std::isnan(fs[k]) || std::isnan(fs[nb]) || (fs[k] > 0) != (fs[nb] > 0)) continue;
+    if (!(std::abs(fs[k]) < std::abs(fs[nb]))) continue;
+    const double x0 = std::min(xs[k], xs[nb]), x1 = std::max(xs[k], xs[nb]);
+    const double xm = minimize_abs(f, x0, x1);
+    const double fx = f(xm);
+    if (std::isnan(fx) || fx == 0.0 || (fx > 0) == (fs[k] > 0)) continue;
+    add(refine_root(f, x0, xm, f(x0), fx));
+    add(refine_root(f, xm, x1, fx, f(x1)));
+  }
   // Close pairs of roots (or a touching root) between two grid points of equal sign.
   for (int k = 1; k + 1 < kGrid; ++k) {
     const double fm = fs[k];
@@ -328,13 +340,14 @@ bool valid_profile(const Profile& p, const Target& target, const DofLimits& l) {
       return false;
     }
   }
-  // The end state: the accuracy, and no more than rounding of the profile's own scale, so that
+  // The end state: within 1e-8 of the largest position magnitude along the profile (what doubles
+  // resolve), and no more than rounding of the profile's own scale, so that
   // a near miss of a tiny motion is not taken for a solution.
   if (std::abs(s.acceleration) > 1e-10) return false;
   if (std::abs(s.velocity - target.velocity) > 1e-8 * std::max(1.0, std::abs(target.velocity))) return false;
   if (target.check_position) {
     const double miss = std::abs(s.position - target.position);
-    if (miss > 1e-8 * std::max(1.0, std::abs(target.position)) || miss > 1e-11 * span + 1e-14 * magnitude + 1e-300) {
+    if (miss > 1e-8 * std::max(1.0, magnitude) || miss > 1e-11 * span + 1e-14 * magnitude + 1e-300) {
       return false;
     }
   }
@@ -636,16 +649,27 @@ void step1_candidates(const Profile& prefix, const State& s, double pf, double v
     const double amax = c.l.amax, amin = c.l.amin;
     // After +J for t1: a1² + 2J v1 = a0² + 2J v0 + 4 a0 J t1 + 2 J² t1².
     const double qa = 2.0 * J * J, qb = 4.0 * a0 * J, qc = a0 * a0 + 2.0 * J * v0;
+    // Where the first arc ends with a1 >= 0, the following -J arc passes a velocity peak
+    // v1 + a1²/(2J), which must not exceed vmax. Restricting the domain keeps the grid fine where
+    // solutions can be.
+    auto peak_limited = [&]() {
+      const double t_zero = std::clamp(-a0 / J, 0.0, t1_max);
+      Domain below = Domain::of(0.0, t_zero);
+      Domain above = Domain::of(t_zero, t1_max);
+      above.require(-qa, -qb, 2.0 * J * c.l.vmax - qc);
+      for (int k = 0; k < above.count && below.count < 4; ++k) below.parts[below.count++] = above.parts[k];
+      return below;
+    };
     {
       // NONE: the tail's bottom acceleration u, u² = (a1² + 2J(v1 - vf))/2, within [amin, 0].
-      Domain dom = Domain::of(0.0, t1_max);
+      Domain dom = peak_limited();
       dom.require(qa, qb, qc - 2.0 * J * vf_m);
       dom.require(-qa, -qb, 2.0 * amin * amin - (qc - 2.0 * J * vf_m));
       solve_family(c, d, prefix, family_none, dom, target, l, found);
     }
     {
       // ACC1: the plateau at amin must have non-negative duration: v1 + a1²/(2J) >= vf + amin²/J.
-      Domain dom = Domain::of(0.0, t1_max);
+      Domain dom = peak_limited();
       dom.require(qa, qb, qc - 2.0 * J * vf_m - 2.0 * amin * amin);
       solve_family(c, d, prefix, family_acc1, dom, target, l, found);
     }
@@ -820,8 +844,10 @@ bool time_optimal_position(const State& start, double pf, double vf, const DofLi
   int index[Candidates::kMax];
   const int n = distinct_durations(found, durations, index);
   profile = found.profiles[index[0]];
-  // Valid solutions beyond the fastest come in pairs bounding blocked intervals.
-  for (int k = 1; k + 1 < n && blocked.count < blocked.intervals.size(); k += 2) {
+  // Valid solutions beyond the fastest come in pairs bounding blocked intervals. An even count means
+  // the fastest is an isolated solution (its branch ends where it starts: a double root merged with
+  // it), so the first interval begins right after it.
+  for (int k = n % 2 == 0 ? 0 : 1; k + 1 < n && blocked.count < blocked.intervals.size(); k += 2) {
     blocked.intervals[blocked.count++] = {durations[k], durations[k + 1]};
   }
   return true;
@@ -867,8 +893,10 @@ bool arrive_then_cruise(const State& start, double pf, double vf, const DofLimit
   const State e = arrive.end();
   arrive.push(tau, 0.0, {e.position + vf * tau, vf, 0.0});
   // The arrival is a validated Step 1 profile and the cruise is within the limits; the end must
-  // still be on target after the bisection.
-  if (std::abs(arrive.end().position - pf) > 1e-8 * std::max(1.0, std::abs(pf))) return false;
+  // still be on target after the bisection, to the scale of the motion.
+  double scale = std::max(1.0, std::abs(pf));
+  for (std::size_t k = 0; k < arrive.count; ++k) scale = std::max(scale, std::abs(arrive.ends[k].position));
+  if (std::abs(arrive.end().position - pf) > 1e-8 * scale) return false;
   profile = arrive;
   return true;
 }
@@ -898,11 +926,11 @@ bool fixed_time_position(const State& start, double pf, double vf, const DofLimi
     append_mirrored(main, member_mirrored, d);
     const Target loose{pf, vf, false};
     if (!valid_profile(main, loose, l)) return false;
-    const double pe = main.end().position;
-    if (std::abs(pe - pf) <= 1e-8 * std::max(1.0, std::abs(pf))) {
+    if (valid_profile(main, target, l)) {
       finish(main);
       return true;
     }
+    const double pe = main.end().position;
     if (pe < pf && (!have_below || pe > below.end_position)) {
       below = {main, pe};
       have_below = true;
