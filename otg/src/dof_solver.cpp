@@ -855,6 +855,52 @@ bool time_optimal_position(const State& start, double pf, double vf, const DofLi
 
 namespace {
 
+// A Step 2 fallback: the time-optimal profile under acceleration limits scaled by λ ∈ (0, 1]. Its
+// duration does not increase with λ (the feasible sets are nested), so bisection on λ finds the
+// profile whose duration is T wherever that function passes T continuously. Every member is valid
+// under the original limits.
+bool reduced_acceleration(const Profile& prefix, double pf, double vf, const DofLimits& l, double T, Profile& profile) {
+  // After the time-optimal brake (shared with Step 1), so that Variant B is the same.
+  const State start = prefix.end();
+  T -= prefix.duration();
+  BlockedIntervals ignored;
+  auto duration_at = [&](double lambda, Profile& p) {
+    DofLimits m = l;
+    m.amax *= lambda;
+    m.amin *= lambda;
+    return time_optimal_position(start, pf, vf, m, p, ignored) ? p.duration() : kNaN;
+  };
+  Profile p_lo, p_hi;
+  double lo = 1e-4, hi = 1.0;
+  const double t_lo = duration_at(lo, p_lo), t_hi = duration_at(hi, p_hi);
+  if (!(t_lo >= T) || !(t_hi <= T)) return false;
+  for (int it = 0; it < 100 && hi - lo > 1e-16; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    Profile p;
+    const double t = duration_at(mid, p);
+    if (std::isnan(t)) return false;
+    if (t > T) {
+      lo = mid;
+      p_lo = p;
+    } else {
+      hi = mid;
+      p_hi = p;
+    }
+  }
+  // Accept only a continuous passage: the bracket's durations agree with T to rounding.
+  const double tol = 1e-10 * std::max(1.0, T);
+  const Profile& best = std::abs(p_hi.duration() - T) <= std::abs(p_lo.duration() - T) ? p_hi : p_lo;
+  if (std::abs(best.duration() - T) > tol) return false;
+  if (!valid_profile(best, {pf, vf, true}, l)) return false;
+  profile = prefix;
+  append_mirrored(profile, best, 1.0);
+  return true;
+}
+
+}  // namespace
+
+namespace {
+
 // The last resort of Step 2: reach (q, vf) time-optimally and cruise at vf for the time left, with
 // q chosen so that the cruise ends at pf exactly at T. Every member is valid (a Step 1 profile and a
 // cruise within the limits), so where the cruise time τ + t_min(pf - vf τ) = T has a root the
@@ -995,7 +1041,7 @@ bool fixed_time_position(const State& start, double pf, double vf, const DofLimi
       return true;
     }
   }
-  return arrive_then_cruise(start, pf, vf, l, T, profile);
+  return reduced_acceleration(prefix, pf, vf, l, T, profile) || arrive_then_cruise(start, pf, vf, l, T, profile);
 }
 
 bool time_optimal_velocity(const State& start, double vf, const DofLimits& l, Profile& profile) {
