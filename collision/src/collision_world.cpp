@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <algorithm>
 #include <random>
 
 #include <fcl/geometry/bvh/BVH_model.h>
@@ -59,6 +60,39 @@ DistanceAnswer distance(const Object& a, const Object& b) {
   return {result.min_distance, result.nearest_points[0], result.nearest_points[1]};
 }
 
+// Calls f(centre, size) for every occupied leaf of `tree` whose cube overlaps [lo, hi]; stops
+// early when f returns true. Subtrees whose (max-of-children) occupancy is below the threshold are
+// skipped, so free and unknown space cost nothing.
+template <typename F>
+bool for_occupied_leaves(const octomap::OcTree& tree, const octomap::OcTreeNode* node, const Eigen::Vector3d& centre,
+                         double size, unsigned depth, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, F&& f) {
+  const double h = 0.5 * size;
+  if ((centre.array() + h < lo.array()).any() || (centre.array() - h > hi.array()).any()) return false;
+  if (!tree.isNodeOccupied(node)) return false;
+  if (!tree.nodeHasChildren(node)) return f(centre, size);
+  const double q = 0.5 * h;
+  for (unsigned i = 0; i < 8; ++i) {
+    if (!tree.nodeChildExists(node, i)) continue;
+    const Eigen::Vector3d c = centre + Eigen::Vector3d(i & 1 ? q : -q, i & 2 ? q : -q, i & 4 ? q : -q);
+    if (for_occupied_leaves(tree, tree.getNodeChild(node, i), c, h, depth + 1, lo, hi, f)) return true;
+  }
+  return false;
+}
+
+template <typename F>
+bool for_occupied_leaves(const octomap::OcTree& tree, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, F&& f) {
+  const octomap::OcTreeNode* root = tree.getRoot();
+  if (!root) return false;
+  // OctoMap's root cube is centred on the origin with edge resolution * 2^depth.
+  const double size = tree.getResolution() * static_cast<double>(1u << tree.getTreeDepth());
+  return for_occupied_leaves(tree, root, Eigen::Vector3d::Zero(), size, 0, lo, hi, f);
+}
+
+double aabb_distance(const fcl::AABBd& a, const Eigen::Vector3d& c, double h) {
+  const Eigen::Vector3d gap = (a.min_.array() - (c.array() + h)).max((c.array() - h) - a.max_.array()).max(0.0);
+  return gap.norm();
+}
+
 }  // namespace
 
 // One collision element of one link, in three paddings (shared geometry where equal).
@@ -66,6 +100,26 @@ struct Body {
   int link;
   Eigen::Isometry3d X_LG;
   bool is_mesh;
+  // Bounding shape in the geometry frame G for cheap distance lower bounds:
+  // kind 0 box (centre, half), 1 sphere (radius = half.x), 2 cylinder (radius half.x, half length half.z).
+  int bound_kind = 0;
+  Eigen::Vector3d bound_centre = Eigen::Vector3d::Zero();
+  Eigen::Vector3d bound_half = Eigen::Vector3d::Zero();
+  Eigen::Isometry3d X_GW = Eigen::Isometry3d::Identity();  // world -> geometry frame at the last query
+
+  // Lower bound on the distance from the (unpadded) body to a cube of edge `size` at c_W.
+  double distance_lower_bound(const Eigen::Vector3d& c_W, double size) const {
+    const Eigen::Vector3d p = X_GW * c_W - bound_centre;
+    double d;
+    if (bound_kind == 1) {
+      d = p.norm() - bound_half.x();
+    } else if (bound_kind == 2) {
+      d = std::hypot(std::max(std::hypot(p.x(), p.y()) - bound_half.x(), 0.0), std::max(std::abs(p.z()) - bound_half.z(), 0.0));
+    } else {
+      d = (p.cwiseAbs() - bound_half).cwiseMax(0.0).norm();
+    }
+    return d - 0.5 * std::sqrt(3.0) * size;
+  }
   std::unique_ptr<Object> raw;   // unpadded, for clearance and mesh padding by distance
   std::unique_ptr<Object> env;   // grown by padding (== raw for meshes / zero padding)
   std::unique_ptr<Object> self;  // grown by self_padding
@@ -82,6 +136,25 @@ struct CollisionWorld::Impl {
   std::shared_ptr<const octomap::OcTree> tree;
   std::shared_ptr<fcl::OcTreed> fcl_tree;
   std::unique_ptr<Object> map_object;
+  std::shared_ptr<fcl::Boxd> voxel_box = std::make_shared<fcl::Boxd>(1.0, 1.0, 1.0);
+  std::unique_ptr<Object> voxel = std::make_unique<Object>(voxel_box);
+  double voxel_size = 1.0;
+  std::vector<std::pair<double, Eigen::Vector4d>> candidates;  // (lower bound, centre + size)
+  std::vector<char> done;
+
+  // Places the reusable voxel object at a leaf cube.
+  const Object& place_voxel(const Eigen::Vector3d& c, double size) {
+    if (size != voxel_size) {
+      voxel_box->side = Eigen::Vector3d::Constant(size);
+      voxel_box->computeLocalAABB();
+      voxel_size = size;
+    }
+    fcl::Transform3d X = fcl::Transform3d::Identity();
+    X.translation() = c;
+    voxel->setTransform(X);
+    voxel->computeAABB();
+    return *voxel;
+  }
   std::vector<Obstacle> obstacles;
   int next_obstacle = 0;
 };
@@ -119,6 +192,23 @@ CollisionWorld::CollisionWorld(std::shared_ptr<const RobotModel> model, const Co
       b.link = static_cast<int>(l);
       b.X_LG = c.X_LG;
       b.is_mesh = std::holds_alternative<MeshGeometry>(c.geometry);
+      if (const auto* box = std::get_if<BoxGeometry>(&c.geometry)) {
+        b.bound_half = 0.5 * box->size;
+      } else if (const auto* sphere = std::get_if<SphereGeometry>(&c.geometry)) {
+        b.bound_kind = 1;
+        b.bound_half = Eigen::Vector3d::Constant(sphere->radius);
+      } else if (const auto* cyl = std::get_if<CylinderGeometry>(&c.geometry)) {
+        b.bound_kind = 2;
+        b.bound_half = Eigen::Vector3d(cyl->radius, cyl->radius, 0.5 * cyl->length);
+      } else if (const auto* mesh = std::get_if<MeshGeometry>(&c.geometry)) {
+        Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+        for (const Eigen::Vector3d& v : mesh->mesh->vertices) {
+          lo = lo.cwiseMin(v);
+          hi = hi.cwiseMax(v);
+        }
+        b.bound_centre = 0.5 * (lo + hi);
+        b.bound_half = 0.5 * (hi - lo);
+      }
       b.raw = std::make_unique<Object>(raw);
       b.env = std::make_unique<Object>(b.is_mesh || options_.padding == 0.0 ? raw : make_geometry(c.geometry, options_.padding));
       b.self = std::make_unique<Object>(b.is_mesh || options_.self_padding == 0.0 ? raw : make_geometry(c.geometry, options_.self_padding));
@@ -237,6 +327,7 @@ void CollisionWorld::update_poses(std::span<const double> q) {
   model_->forward_kinematics(q, X_WL_);
   for (Body& b : impl_->bodies) {
     const fcl::Transform3d X = X_WL_[static_cast<std::size_t>(b.link)] * b.X_LG;
+    b.X_GW = X.inverse(Eigen::Isometry);
     b.raw->setTransform(X);
     b.raw->computeAABB();
     if (b.env.get() != b.raw.get()) {
@@ -286,8 +377,22 @@ CollisionReport CollisionWorld::check_environment(std::span<const double> q) {
   const double pad = options_.padding;
   for (const Body& b : impl_->bodies) {
     if (impl_->map_object) {
-      bool hit = collide(*b.env, *impl_->map_object);
-      if (!hit && b.is_mesh && pad > 0.0) hit = distance(*b.raw, *impl_->map_object).distance < pad;
+      // Broad phase: occupied leaves overlapping the (padded) body box. None -> no contact.
+      fcl::AABBd box = b.env->getAABB();
+      if (b.is_mesh) {
+        box.min_ -= Eigen::Vector3d::Constant(pad);
+        box.max_ += Eigen::Vector3d::Constant(pad);
+      }
+      bool hit = false;
+      if (b.is_mesh) {
+        // Narrow phase per voxel: mesh vs voxel cube, "distance < padding".
+        hit = for_occupied_leaves(*impl_->tree, box.min_, box.max_, [&](const Eigen::Vector3d& c, double size) {
+          const Object& v = impl_->place_voxel(c, size);
+          return pad > 0.0 ? distance(*b.raw, v).distance < pad : collide(*b.raw, v);
+        });
+      } else if (for_occupied_leaves(*impl_->tree, box.min_, box.max_, [](const Eigen::Vector3d&, double) { return true; })) {
+        hit = collide(*b.env, *impl_->map_object);  // FCL's octree traversal with OBB culling
+      }
       if (hit) return {ContactKind::kMap, b.link, -1, -1};
     }
     for (const Obstacle& o : impl_->obstacles) {
@@ -320,9 +425,42 @@ Clearance CollisionWorld::clearance(std::span<const double> q) {
     }
     if (d.distance < best.distance) best = {d.distance, b.link, obstacle, d.p_a, d.p_b};
   };
-  for (const Body& b : impl_->bodies) {
-    if (impl_->map_object) consider(b, *impl_->map_object, -1);
+  for (const Body& b : impl_->bodies)
     for (const Obstacle& o : impl_->obstacles) consider(b, *o.object, o.id);
+  if (!impl_->tree || !impl_->tree->getRoot()) return best;
+  // Map: search occupied leaves in growing boxes around each body; exact distances only for
+  // leaves whose box-to-box lower bound can still beat the best distance so far.
+  const double root = impl_->tree->getResolution() * static_cast<double>(1u << impl_->tree->getTreeDepth());
+  // Radii grow for all bodies together, so the closest body bounds everyone's search early.
+  std::vector<char>& done = impl_->done;
+  done.assign(impl_->bodies.size(), 0);
+  for (double r = 0.05;; r *= 2.0) {
+    bool all_done = true;
+    for (std::size_t bi = 0; bi < impl_->bodies.size(); ++bi) {
+      if (done[bi]) continue;
+      const Body& b = impl_->bodies[bi];
+      const fcl::AABBd& a = b.raw->getAABB();
+      const double reach = std::min(r, best.distance);
+      impl_->candidates.clear();
+      const Eigen::Vector3d lo = a.min_ - Eigen::Vector3d::Constant(reach), hi = a.max_ + Eigen::Vector3d::Constant(reach);
+      for_occupied_leaves(*impl_->tree, lo, hi, [&](const Eigen::Vector3d& c, double size) {
+        const double lb = std::max(aabb_distance(a, c, 0.5 * size), b.distance_lower_bound(c, size));
+        if (lb < best.distance) impl_->candidates.push_back({lb, Eigen::Vector4d(c.x(), c.y(), c.z(), size)});
+        return false;
+      });
+      std::sort(impl_->candidates.begin(), impl_->candidates.end(),
+                [](const auto& x, const auto& y) { return x.first < y.first; });
+      for (const auto& [lb, v] : impl_->candidates) {
+        if (lb >= best.distance) break;
+        const Object& voxel = impl_->place_voxel(v.head<3>(), v[3]);
+        consider(b, voxel, -1);
+        if (best.distance == 0.0) return best;
+      }
+      // Finished once the searched box surely holds everything closer than the best so far.
+      if (best.distance <= r || r > root) done[bi] = 1;
+      else all_done = false;
+    }
+    if (all_done) break;
   }
   return best;
 }
