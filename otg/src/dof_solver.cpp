@@ -124,7 +124,7 @@ double minimize_abs(F& f, double a, double b) {
 }
 
 constexpr int kMaxRoots = 8;
-constexpr int kGrid = 33;
+constexpr int kGrid = 17;
 
 // All roots of f on [lo, hi] that the grid reveals, into roots[]; returns their count.
 template <class F>
@@ -192,6 +192,13 @@ int find_roots(F& f, double lo, double hi, double* roots) {
     if (std::isnan(fm) || std::isnan(fs[k - 1]) || std::isnan(fs[k + 1])) continue;
     if (!(std::abs(fm) <= std::abs(fs[k - 1]) && std::abs(fm) <= std::abs(fs[k + 1]))) continue;
     if ((fm > 0) != (fs[k - 1] > 0) || (fm > 0) != (fs[k + 1] > 0)) continue;
+    // Search only where the parabola through the three points comes close to zero or crosses it.
+    {
+      const double curvature = fs[k - 1] - 2.0 * fm + fs[k + 1];
+      const double slope = 0.5 * (fs[k + 1] - fs[k - 1]);
+      const double predicted = curvature != 0.0 ? fm - slope * slope / (2.0 * curvature) : fm;
+      if ((predicted > 0) == (fm > 0) && std::abs(predicted) > 0.25 * std::abs(fm)) continue;
+    }
     const double xm = minimize_abs(f, xs[k - 1], xs[k + 1]);
     const double fx = f(xm);
     if (std::isnan(fx)) continue;
@@ -477,18 +484,17 @@ State brake(const State& s0, const DofLimits& l, Profile& p, bool velocity_limit
 // ---------------------------------------------------------------------------------------------
 // Candidate bookkeeping.
 
+// The valid Step 1 solutions: the fastest profile, and every duration (for the blocked intervals).
 struct Candidates {
   static constexpr int kMax = 48;
-  std::array<Profile, kMax> profiles;
-  std::array<double, kMax> durations{};
+  Profile best;
+  std::array<double, kMax> durations;
   int count = 0;
 
   void add(const Profile& p) {
-    if (count < kMax) {
-      profiles[count] = p;
-      durations[count] = p.duration();
-      ++count;
-    }
+    const double d = p.duration();
+    if (count == 0 || d < best.duration()) best = p;
+    if (count < kMax) durations[count++] = d;
   }
 };
 
@@ -690,17 +696,14 @@ void step1_candidates(const Profile& prefix, const State& s, double pf, double v
 }
 
 // Sorted distinct durations of the candidates (near-equal ones merged).
-int distinct_durations(const Candidates& c, double* out, int* index) {
-  int order[Candidates::kMax];
-  for (int k = 0; k < c.count; ++k) order[k] = k;
-  std::sort(order, order + c.count, [&](int x, int y) { return c.durations[x] < c.durations[y]; });
+int distinct_durations(const Candidates& c, double* out) {
+  std::array<double, Candidates::kMax> sorted = c.durations;
+  std::sort(sorted.begin(), sorted.begin() + c.count);
   int n = 0;
   for (int k = 0; k < c.count; ++k) {
-    const double t = c.durations[order[k]];
+    const double t = sorted[k];
     if (n > 0 && t - out[n - 1] <= 1e-9 * std::max(1.0, t)) continue;
-    out[n] = t;
-    index[n] = order[k];
-    ++n;
+    out[n++] = t;
   }
   return n;
 }
@@ -841,9 +844,8 @@ bool time_optimal_position(const State& start, double pf, double vf, const DofLi
   step1_candidates(prefix, s, pf, vf, l, found);
   if (found.count == 0) return false;
   double durations[Candidates::kMax];
-  int index[Candidates::kMax];
-  const int n = distinct_durations(found, durations, index);
-  profile = found.profiles[index[0]];
+  const int n = distinct_durations(found, durations);
+  profile = found.best;
   // Valid solutions beyond the fastest come in pairs bounding blocked intervals. An even count means
   // the fastest is an isolated solution (its branch ends where it starts: a double root merged with
   // it), so the first interval begins right after it.
