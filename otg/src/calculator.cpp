@@ -13,8 +13,7 @@ namespace {
 using detail::DofLimits;
 
 DofLimits limits_of(const Input& in, std::size_t i) {
-  return {in.max_velocity[i], in.min_velocity_of(i), in.max_acceleration[i], in.min_acceleration_of(i),
-          in.max_jerk[i]};
+  return {in.max_velocity[i], in.min_velocity_of(i), in.max_acceleration[i], in.min_acceleration_of(i), in.max_jerk[i]};
 }
 
 State state_of(const Input& in, std::size_t i) {
@@ -158,10 +157,9 @@ Result calculate(const Input& in, Trajectory& traj, std::string* reason) {
     if (!in.enabled[i]) continue;
     const State s = state_of(in, i);
     const DofLimits l = limits_of(in, i);
-    const bool ok = velocity_interface
-                        ? detail::time_optimal_velocity(s, in.target_velocity[i], l, traj.profiles[i])
-                        : detail::time_optimal_position(s, in.target_position[i], in.target_velocity[i], l,
-                                                        traj.profiles[i], traj.blocked_intervals[i]);
+    const bool ok = velocity_interface ? detail::time_optimal_velocity(s, in.target_velocity[i], l, traj.profiles[i])
+                                       : detail::time_optimal_position(s, in.target_position[i], in.target_velocity[i],
+                                                                       l, traj.profiles[i], traj.blocked_intervals[i]);
     if (!ok) {
       set_reason(reason, "no valid time-optimal profile", i);
       return Result::error_no_solution;
@@ -209,10 +207,10 @@ Result calculate(const Input& in, Trajectory& traj, std::string* reason) {
     }
     if (traj.min_durations[i] == t_sync) continue;
     const DofLimits l = limits_of(in, i);
-    const bool ok = velocity_interface
-                        ? detail::fixed_time_velocity(s, in.target_velocity[i], l, t_sync, traj.profiles[i])
-                        : detail::fixed_time_position(s, in.target_position[i], in.target_velocity[i], l, t_sync,
-                                                      traj.profiles[i]);
+    const bool ok =
+        velocity_interface
+            ? detail::fixed_time_velocity(s, in.target_velocity[i], l, t_sync, traj.profiles[i])
+            : detail::fixed_time_position(s, in.target_position[i], in.target_velocity[i], l, t_sync, traj.profiles[i]);
     if (!ok) {
       set_reason(reason, "no profile of the synchronized duration", i);
       return Result::error_synchronization;

@@ -26,7 +26,9 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // ---------------------------------------------------------------------------------------------
 // Tolerances. Limits are checked to 1e-9 relative, final states as the issue demands.
 
-double limit_tolerance(double limit) { return 1e-9 * std::max(1.0, std::abs(limit)); }
+double limit_tolerance(double limit) {
+  return 1e-9 * std::max(1.0, std::abs(limit));
+}
 
 // ---------------------------------------------------------------------------------------------
 // Mirroring.
@@ -35,11 +37,14 @@ DofLimits mirrored(const DofLimits& l, double d) {
   return d > 0 ? l : DofLimits{-l.vmin, -l.vmax, -l.amin, -l.amax, l.jerk};
 }
 
-State mirrored(const State& s, double d) { return {d * s.position, d * s.velocity, d * s.acceleration}; }
+State mirrored(const State& s, double d) {
+  return {d * s.position, d * s.velocity, d * s.acceleration};
+}
 
 // Appends the segments of `m` (built in coordinates mirrored by d) to `dst` in original coordinates.
 void append_mirrored(Profile& dst, const Profile& m, double d) {
-  for (std::size_t k = 0; k < m.count; ++k) dst.push(m.segments[k].duration, d * m.segments[k].jerk, mirrored(m.ends[k], d));
+  for (std::size_t k = 0; k < m.count; ++k)
+    dst.push(m.segments[k].duration, d * m.segments[k].jerk, mirrored(m.ends[k], d));
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -379,16 +384,17 @@ VelocityChange velocity_change(double v, double a, double vt, const DofLimits& l
   if (vt >= v_natural) {
     double peak = std::sqrt(std::max(0.0, J * (vt - v) + a * a / 2.0));
     if (peak > l.amax) {
-      c = {(l.amax - a) / J, (vt - v - (2.0 * l.amax * l.amax - a * a) / (2.0 * J)) / l.amax, l.amax / J, J,
-           l.amax, -J};
+      c = {
+          (l.amax - a) / J, (vt - v - (2.0 * l.amax * l.amax - a * a) / (2.0 * J)) / l.amax, l.amax / J, J, l.amax, -J};
     } else {
       c = {(peak - a) / J, 0.0, peak / J, J, peak, -J};
     }
   } else {
     double peak = -std::sqrt(std::max(0.0, J * (v - vt) + a * a / 2.0));
     if (peak < l.amin) {
-      c = {(a - l.amin) / J, (vt - v + (2.0 * l.amin * l.amin - a * a) / (2.0 * J)) / l.amin, -l.amin / J, -J,
-           l.amin, J};
+      c = {(a - l.amin) / J, (vt - v + (2.0 * l.amin * l.amin - a * a) / (2.0 * J)) / l.amin,
+           -l.amin / J,      -J,
+           l.amin,           J};
     } else {
       c = {(a - peak) / J, 0.0, -peak / J, -J, peak, J};
     }
@@ -415,7 +421,9 @@ void push(Profile& p, const VelocityChange& c, double vt) {
 }
 
 // The last segment of a position profile ends at the target velocity with zero acceleration.
-void snap_tail(Profile& p, double vf) { p.snap_end({p.end().position, vf, 0.0}); }
+void snap_tail(Profile& p, double vf) {
+  p.snap_end({p.end().position, vf, 0.0});
+}
 
 // ---------------------------------------------------------------------------------------------
 // Variant B: bring a state that is, or will unavoidably be, outside the limits back inside, as fast
@@ -640,8 +648,8 @@ void solve_family(const Step1Context& c, double d, const Profile& prefix, Family
   }
 }
 
-void step1_candidates(const Profile& prefix, const State& s, double pf, double vf,
-                      const DofLimits& l, Candidates& found) {
+void step1_candidates(const Profile& prefix, const State& s, double pf, double vf, const DofLimits& l,
+                      Candidates& found) {
   const Target target{pf, vf, true};
   for (double d : {+1.0, -1.0}) {
     const Step1Context c{mirrored(s, d), d * pf, d * vf, mirrored(l, d)};
@@ -649,8 +657,7 @@ void step1_candidates(const Profile& prefix, const State& s, double pf, double v
     const double t1_max = std::max(0.0, (c.l.amax - c.s.acceleration) / J);
     // Upper bound of the amax plateau: beyond it the velocity peak would exceed vmax.
     const State at_amax = integrate(c.s, J, t1_max);
-    const double t2_max =
-        std::max(0.0, (c.l.vmax - c.l.amax * c.l.amax / (2.0 * J) - at_amax.velocity) / c.l.amax);
+    const double t2_max = std::max(0.0, (c.l.vmax - c.l.amax * c.l.amax / (2.0 * J) - at_amax.velocity) / c.l.amax);
     const double a0 = c.s.acceleration, v0 = c.s.velocity, vf_m = c.vf;
     const double amax = c.l.amax, amin = c.l.amin;
     // After +J for t1: a1² + 2J v1 = a0² + 2J v0 + 4 a0 J t1 + 2 J² t1².

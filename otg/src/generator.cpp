@@ -9,7 +9,10 @@
 namespace reflexplan::otg {
 
 Output::Output(std::size_t dofs)
-    : new_position(dofs, 0.0), new_velocity(dofs, 0.0), new_acceleration(dofs, 0.0), new_jerk(dofs, 0.0),
+    : new_position(dofs, 0.0),
+      new_velocity(dofs, 0.0),
+      new_acceleration(dofs, 0.0),
+      new_jerk(dofs, 0.0),
       trajectory(dofs) {}
 
 void Output::pass_to_input(Input& input) const {

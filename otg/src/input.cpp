@@ -34,36 +34,32 @@ std::string validate(const Input& in) {
     const char* name;
     const std::vector<double>* values;
   };
-  const Field fields[] = {{"current_position", &in.current_position},
-                          {"current_velocity", &in.current_velocity},
-                          {"current_acceleration", &in.current_acceleration},
-                          {"target_position", &in.target_position},
-                          {"target_velocity", &in.target_velocity},
-                          {"max_velocity", &in.max_velocity},
-                          {"max_acceleration", &in.max_acceleration},
-                          {"max_jerk", &in.max_jerk}};
+  const Field fields[] = {
+      {"current_position", &in.current_position},         {"current_velocity", &in.current_velocity},
+      {"current_acceleration", &in.current_acceleration}, {"target_position", &in.target_position},
+      {"target_velocity", &in.target_velocity},           {"max_velocity", &in.max_velocity},
+      {"max_acceleration", &in.max_acceleration},         {"max_jerk", &in.max_jerk}};
   if (n == 0) return "current_position must have at least one entry";
   if (n > kMaxDofs) {
-    return "current_position has " + std::to_string(n) + " DOFs, more than the " +
-           std::to_string(kMaxDofs) + " supported";
+    return "current_position has " + std::to_string(n) + " DOFs, more than the " + std::to_string(kMaxDofs) +
+           " supported";
   }
   for (const auto& f : fields) {
     if (f.values->size() != n) {
-      return std::string(f.name) + " has " + std::to_string(f.values->size()) +
-             " entries, current_position has " + std::to_string(n);
+      return std::string(f.name) + " has " + std::to_string(f.values->size()) + " entries, current_position has " +
+             std::to_string(n);
     }
   }
   if (in.enabled.size() != n) {
-    return "enabled has " + std::to_string(in.enabled.size()) + " entries, current_position has " +
-           std::to_string(n);
+    return "enabled has " + std::to_string(in.enabled.size()) + " entries, current_position has " + std::to_string(n);
   }
   if (in.min_velocity && in.min_velocity->size() != n) {
-    return "min_velocity has " + std::to_string(in.min_velocity->size()) +
-           " entries, current_position has " + std::to_string(n);
+    return "min_velocity has " + std::to_string(in.min_velocity->size()) + " entries, current_position has " +
+           std::to_string(n);
   }
   if (in.min_acceleration && in.min_acceleration->size() != n) {
-    return "min_acceleration has " + std::to_string(in.min_acceleration->size()) +
-           " entries, current_position has " + std::to_string(n);
+    return "min_acceleration has " + std::to_string(in.min_acceleration->size()) + " entries, current_position has " +
+           std::to_string(n);
   }
   for (const auto& f : fields) {
     for (std::size_t i = 0; i < n; ++i) {
@@ -77,7 +73,8 @@ std::string validate(const Input& in) {
     if (!(in.max_jerk[i] > 0)) return format("%s[%zu] must be > 0, got %g", "max_jerk", i, in.max_jerk[i]);
     const double vmin = in.min_velocity_of(i);
     const double amin = in.min_acceleration_of(i);
-    if (!(vmin < 0) || !std::isfinite(vmin)) return format("%s[%zu] must be < 0 and finite, got %g", "min_velocity", i, vmin);
+    if (!(vmin < 0) || !std::isfinite(vmin))
+      return format("%s[%zu] must be < 0 and finite, got %g", "min_velocity", i, vmin);
     if (!(amin < 0) || !std::isfinite(amin))
       return format("%s[%zu] must be < 0 and finite, got %g", "min_acceleration", i, amin);
     if (in.enabled[i] && in.control_interface == ControlInterface::position) {
@@ -101,29 +98,40 @@ std::string validate(const Input& in) {
 
 const char* to_string(Synchronization s) {
   switch (s) {
-    case Synchronization::time: return "time";
-    case Synchronization::phase: return "phase";
-    case Synchronization::none: return "none";
+    case Synchronization::time:
+      return "time";
+    case Synchronization::phase:
+      return "phase";
+    case Synchronization::none:
+      return "none";
   }
   return "?";
 }
 
 const char* to_string(ControlInterface c) {
   switch (c) {
-    case ControlInterface::position: return "position";
-    case ControlInterface::velocity: return "velocity";
+    case ControlInterface::position:
+      return "position";
+    case ControlInterface::velocity:
+      return "velocity";
   }
   return "?";
 }
 
 const char* to_string(Result r) {
   switch (r) {
-    case Result::working: return "working";
-    case Result::finished: return "finished";
-    case Result::error_invalid_input: return "error_invalid_input";
-    case Result::error_no_solution: return "error_no_solution";
-    case Result::error_synchronization: return "error_synchronization";
-    case Result::error_too_many_dofs: return "error_too_many_dofs";
+    case Result::working:
+      return "working";
+    case Result::finished:
+      return "finished";
+    case Result::error_invalid_input:
+      return "error_invalid_input";
+    case Result::error_no_solution:
+      return "error_no_solution";
+    case Result::error_synchronization:
+      return "error_synchronization";
+    case Result::error_too_many_dofs:
+      return "error_too_many_dofs";
   }
   return "?";
 }

@@ -30,6 +30,8 @@ void Trajectory::at_time(double t, std::vector<double>& position, std::vector<do
   at_time(t, position.data(), velocity.data(), acceleration.data());
 }
 
-PositionExtrema Trajectory::position_extrema(std::size_t dof) const { return profiles[dof].position_extrema(); }
+PositionExtrema Trajectory::position_extrema(std::size_t dof) const {
+  return profiles[dof].position_extrema();
+}
 
 }  // namespace reflexplan::otg

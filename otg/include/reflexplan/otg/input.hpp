@@ -55,9 +55,7 @@ struct Input {
   /// Optional lower bound on the synchronized duration (s).
   std::optional<double> minimum_duration;
 
-  double min_velocity_of(std::size_t dof) const {
-    return min_velocity ? (*min_velocity)[dof] : -max_velocity[dof];
-  }
+  double min_velocity_of(std::size_t dof) const { return min_velocity ? (*min_velocity)[dof] : -max_velocity[dof]; }
   double min_acceleration_of(std::size_t dof) const {
     return min_acceleration ? (*min_acceleration)[dof] : -max_acceleration[dof];
   }

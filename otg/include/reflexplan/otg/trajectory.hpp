@@ -40,8 +40,7 @@ class Trajectory {
   /// Position, velocity, acceleration and jerk of every DOF at time t (s). The outputs must have
   /// dofs() entries; nothing is allocated. Beyond `duration`, DOFs move on with constant velocity
   /// (their target velocity) and zero acceleration.
-  void at_time(double t, double* position, double* velocity, double* acceleration,
-               double* jerk = nullptr) const;
+  void at_time(double t, double* position, double* velocity, double* acceleration, double* jerk = nullptr) const;
   void at_time(double t, std::vector<double>& position, std::vector<double>& velocity,
                std::vector<double>& acceleration) const;
 
