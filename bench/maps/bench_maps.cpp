@@ -38,12 +38,17 @@ void BM_DepthCamera_Measure(benchmark::State& state) {
 }
 BENCHMARK(BM_DepthCamera_Measure)->Unit(benchmark::kMicrosecond);
 
-// Measurement plus OctoMap ray insertion into a 0.02 m map (the map keeps accumulating).
+// Measurement plus OctoMap ray insertion (argument: resolution in mm). The first scan into an
+// empty map (which allocates every node along 19,200 rays) is done before timing; the loop times
+// the steady state of a sensor re-observing a known room. BM_DepthCamera_FirstScan times the
+// first scan alone.
 void BM_DepthCamera_MeasureAndInsert(benchmark::State& state) {
   const GroundTruth world = room();
   RangeSensor camera = RangeSensor::depth_camera({});
   OccupancyMap map(state.range(0) / 1000.0);
   RangeScan scan;
+  camera.measure(kCamera, world, scan);
+  insert_scan(map.mutable_tree(), scan);
   reflexplan::bench::Latency lat(state);
   for (auto _ : state)
     lat.time([&] {
@@ -53,6 +58,18 @@ void BM_DepthCamera_MeasureAndInsert(benchmark::State& state) {
   state.counters["occupied_leaves"] = static_cast<double>(map.occupied_leaf_count());
 }
 BENCHMARK(BM_DepthCamera_MeasureAndInsert)->Arg(20)->Arg(50)->Unit(benchmark::kMillisecond);
+
+void BM_DepthCamera_FirstScan(benchmark::State& state) {
+  const GroundTruth world = room();
+  RangeSensor camera = RangeSensor::depth_camera({});
+  RangeScan scan;
+  camera.measure(kCamera, world, scan);
+  for (auto _ : state) {
+    OccupancyMap map(state.range(0) / 1000.0);
+    insert_scan(map.mutable_tree(), scan);
+  }
+}
+BENCHMARK(BM_DepthCamera_FirstScan)->Arg(20)->Arg(50)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 void BM_PerfectSensing(benchmark::State& state) {
   GroundTruth world = room();

@@ -124,8 +124,11 @@ Aabb insert_scan(octomap::OcTree& tree, const RangeScan& scan) {
     misses.push_back(to_octomap(beyond));
     changed.extend(p);
   }
-  tree.insertPointCloud(hits, origin, scan.max_range);
-  if (misses.size() > 0) tree.insertPointCloud(misses, origin, scan.max_range);
+  // Lazy evaluation: leaves are updated per ray, inner nodes once at the end (much faster than
+  // OctoMap's default of re-evaluating the path to the root after every voxel).
+  tree.insertPointCloud(hits, origin, scan.max_range, /*lazy_eval=*/true);
+  if (misses.size() > 0) tree.insertPointCloud(misses, origin, scan.max_range, /*lazy_eval=*/true);
+  tree.updateInnerOccupancy();
   return changed.inflated(tree.getResolution());
 }
 

@@ -2,10 +2,13 @@
 #include <array>
 #include <cmath>
 #include <random>
+#include <thread>
+#include <atomic>
 
 #include <gtest/gtest.h>
 
 #include "reflexplan/maps/occupancy_map.hpp"
+#include "reflexplan/maps/shared_map.hpp"
 #include "seed.hpp"
 #include "world_fixtures.hpp"
 
@@ -229,4 +232,47 @@ TEST(CollisionWorld, WrongSizesAndOptionsAreRejected) {
   EXPECT_THROW(world.check(std::vector<double>{0, 0}), std::invalid_argument);
   EXPECT_FALSE(world.within_limits(std::vector<double>{0, 0, 0, 0, 0, 10}));
   EXPECT_TRUE(world.within_limits(std::vector<double>(6, 0.0)));
+}
+
+// The monitor's pattern: a reader thread takes a fresh snapshot per query and checks the robot
+// against it while a writer keeps publishing updates. Every answer must match the snapshot it came
+// from (even stamps: block at A, odd: block at B). Run under ThreadSanitizer too.
+TEST(CollisionWorld, QueriesOnSnapshotsDuringMapUpdates) {
+  const maps::Primitive block_a{maps::Box{{0.4, 0.4, 0.4}}, maps::Pose::translation(0.2, 0.2, 0.2)};
+  const maps::Primitive block_b{maps::Box{{0.4, 0.4, 0.4}}, maps::Pose::translation(1.2, 0.2, 0.2)};
+  maps::OccupancyMap start(0.05);
+  start.insert(block_a, maps::Voxelization::kCentreInside);
+  maps::SharedMap shared(start);
+  auto ball = ball_robot(0.05);
+  CollisionWorldOptions options;
+  options.padding = 0.0;
+  std::atomic<bool> done{false};
+  std::atomic<int> wrong{0}, queries{0};
+  std::thread reader([&] {
+    CollisionWorld world(ball, options);
+    while (!done.load()) {
+      const maps::MapSnapshot s = shared.snapshot();
+      world.set_map(s);
+      const bool at_a = world.check(std::vector<double>{0.2, 0.2, 0.2}).collision();
+      const bool at_b = world.check(std::vector<double>{1.2, 0.2, 0.2}).collision();
+      if (at_a != (s.stamp % 2 == 0) || at_b != (s.stamp % 2 == 1)) ++wrong;
+      ++queries;
+    }
+  });
+  const int updates = reflexplan::test::scaled(40, 1000);
+  for (int i = 0; i < updates; ++i) {
+    const bool to_b = i % 2 == 0;
+    shared.update([&](octomap::OcTree& t) {
+      maps::OccupancyMap view(std::shared_ptr<octomap::OcTree>(&t, [](octomap::OcTree*) {}));
+      const maps::Aabb gone = to_b ? maps::Aabb{{0, 0, 0}, {0.4, 0.4, 0.4}} : maps::Aabb{{1.0, 0, 0}, {1.4, 0.4, 0.4}};
+      view.clear(gone);
+      maps::Aabb changed = gone;
+      changed.extend(view.insert(to_b ? block_b : block_a, maps::Voxelization::kCentreInside));
+      return changed;
+    });
+  }
+  while (queries.load() < 5) std::this_thread::yield();
+  done = true;
+  reader.join();
+  EXPECT_EQ(wrong.load(), 0) << "of " << queries.load() << " queries";
 }
