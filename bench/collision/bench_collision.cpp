@@ -118,10 +118,12 @@ BENCHMARK(BM_ForwardKinematics_MobileManipulator)->Unit(benchmark::kNanosecond);
 
 enum Query { kCheck, kClearance };
 
-void run_world(benchmark::State& state, std::shared_ptr<const RobotModel> model, bool inside_too, Query query) {
+void run_world(benchmark::State& state, std::shared_ptr<const RobotModel> model, bool inside_too, Query query,
+               MapTraversal traversal = MapTraversal::kLeafCubes) {
   const auto tree = clutter_map(state.range(0), inside_too);
   CollisionWorldOptions options;
   options.padding = 0.01;
+  options.map_traversal = traversal;
   static std::map<const RobotModel*, std::shared_ptr<const AllowedCollisionMatrix>> acms;
   CollisionWorld world(model, options, acms.count(model.get()) ? acms[model.get()] : nullptr);
   acms[model.get()] = world.acm();
@@ -149,6 +151,10 @@ void BM_CollisionCheck_Arm_Shell(benchmark::State& s) { run_world(s, arm(), fals
 void BM_CollisionCheck_Arm_Cluttered(benchmark::State& s) { run_world(s, arm(), true, kCheck); }
 void BM_Clearance_Arm_Shell(benchmark::State& s) { run_world(s, arm(), false, kClearance); }
 void BM_CollisionCheck_MeshArm_Shell(benchmark::State& s) { run_world(s, mesh_arm(), false, kCheck); }
+void BM_CollisionCheck_Arm_Shell_FclOcTree(benchmark::State& s) { run_world(s, arm(), false, kCheck, MapTraversal::kFclOcTree); }
+void BM_CollisionCheck_Arm_Cluttered_FclOcTree(benchmark::State& s) { run_world(s, arm(), true, kCheck, MapTraversal::kFclOcTree); }
+BENCHMARK(BM_CollisionCheck_Arm_Shell_FclOcTree)->Arg(100000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_CollisionCheck_Arm_Cluttered_FclOcTree)->Arg(100000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_CollisionCheck_Arm_Shell)->Arg(10000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_CollisionCheck_Arm_Cluttered)->Arg(10000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Clearance_Arm_Shell)->Arg(10000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMicrosecond);

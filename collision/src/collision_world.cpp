@@ -390,8 +390,15 @@ CollisionReport CollisionWorld::check_environment(std::span<const double> q) {
           const Object& v = impl_->place_voxel(c, size);
           return pad > 0.0 ? distance(*b.raw, v).distance < pad : collide(*b.raw, v);
         });
-      } else if (for_occupied_leaves(*impl_->tree, box.min_, box.max_, [](const Eigen::Vector3d&, double) { return true; })) {
-        hit = collide(*b.env, *impl_->map_object);  // FCL's octree traversal with OBB culling
+      } else if (options_.map_traversal == MapTraversal::kFclOcTree) {
+        if (for_occupied_leaves(*impl_->tree, box.min_, box.max_, [](const Eigen::Vector3d&, double) { return true; }))
+          hit = collide(*b.env, *impl_->map_object);  // FCL's own octree traversal (OBB culling)
+      } else {
+        // Narrow phase per voxel: cull by the body's own bounding shape, then FCL shape vs cube.
+        hit = for_occupied_leaves(*impl_->tree, box.min_, box.max_, [&](const Eigen::Vector3d& c, double size) {
+          if (b.distance_lower_bound(c, size) >= pad) return false;
+          return collide(*b.env, impl_->place_voxel(c, size));
+        });
       }
       if (hit) return {ContactKind::kMap, b.link, -1, -1};
     }

@@ -276,3 +276,26 @@ TEST(CollisionWorld, QueriesOnSnapshotsDuringMapUpdates) {
   reader.join();
   EXPECT_EQ(wrong.load(), 0) << "of " << queries.load() << " queries";
 }
+
+// Both octree narrow phases give the same verdicts on the real map.
+TEST(CollisionWorld, LeafCubeAndFclOcTreeTraversalsAgree) {
+  REFLEXPLAN_SEEDED(63);
+  std::mt19937_64 rng(seed);
+  const maps::OccupancyMap map = maps::OccupancyMap::load(kSource / "scenarios/maps/geb079.bt");
+  const maps::Aabb b = map.occupied_bounds();
+  auto drone = std::make_shared<const RobotModel>(RobotModel::from_urdf_file(kRobots / "drone.urdf"));
+  CollisionWorldOptions fast, fcl_tree;
+  fcl_tree.map_traversal = MapTraversal::kFclOcTree;
+  CollisionWorld a(drone, fast), c(drone, fcl_tree, a.acm());
+  a.set_map(map.share());
+  c.set_map(map.share());
+  std::uniform_real_distribution<double> ux(b.min.x, b.max.x), uy(b.min.y, b.max.y), uz(0.2, 2.5), yaw(-3, 3);
+  int hits = 0;
+  for (int i = 0; i < reflexplan::test::scaled(300, 20000); ++i) {
+    const std::vector<double> q = {ux(rng), uy(rng), uz(rng), yaw(rng)};
+    const bool ha = a.check(q).collision();
+    EXPECT_EQ(ha, c.check(q).collision()) << "q = " << q[0] << " " << q[1] << " " << q[2] << " " << q[3];
+    hits += ha;
+  }
+  EXPECT_GT(hits, 10);
+}

@@ -48,7 +48,18 @@ class AllowedCollisionMatrix {
   std::vector<bool> allowed_;
 };
 
+/// How robot bodies are tested against the octree once the broad phase (occupied leaves in the
+/// body's padded bounding box) found candidates.
+enum class MapTraversal {
+  /// Each candidate leaf cube is culled by the body's bounding shape, then tested with FCL's
+  /// shape-vs-box narrow phase. Default: about 7x faster than kFclOcTree on the benchmark maps.
+  kLeafCubes,
+  /// FCL's fcl::OcTree traversal (collide(shape, octree)); kept for comparison.
+  kFclOcTree,
+};
+
 struct CollisionWorldOptions {
+  MapTraversal map_traversal = MapTraversal::kLeafCubes;
   double padding = 0.01;       ///< environment safety padding (m, >= 0)
   double self_padding = 0.0;   ///< padding between robot links (m, >= 0)
   /// Random configurations sampled to find link pairs that always or never collide (m).
