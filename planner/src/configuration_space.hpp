@@ -1,0 +1,70 @@
+#pragma once
+// Internal: the OMPL state space of a RobotModel and the conversions q <-> OMPL state.
+#include <memory>
+#include <span>
+#include <vector>
+
+#include <ompl/base/SpaceInformation.h>
+#include <ompl/base/StateSpace.h>
+
+#include "reflexplan/collision/collision_world.hpp"
+#include "reflexplan/planner/types.hpp"
+
+namespace reflexplan::planner::detail {
+
+/// Bounded joints in one RealVectorStateSpace (subspace 0, if any), each continuous joint in its
+/// own SO2StateSpace.
+class ConfigurationSpace {
+ public:
+  /// `bounds`: empty or one per DOF (already validated against the joint limits).
+  ConfigurationSpace(const collision::RobotModel& model, const std::vector<Bounds>& bounds);
+
+  const ompl::base::StateSpacePtr& space() const { return space_; }
+  std::size_t dofs() const { return continuous_.size(); }
+  bool continuous(std::size_t j) const { return continuous_[j]; }
+
+  void to_state(std::span<const double> q, ompl::base::State* state) const;
+  /// Continuous joints come out wrapped to [-pi, pi).
+  void from_state(const ompl::base::State* state, std::span<double> q) const;
+
+ private:
+  ompl::base::StateSpacePtr space_;
+  std::vector<bool> continuous_;
+  std::vector<unsigned> subspace_;  // per DOF: subspace index
+  std::vector<unsigned> index_;     // per DOF: index inside the real-vector subspace
+};
+
+/// OMPL validity = CollisionWorld::is_valid.
+class WorldValidityChecker : public ompl::base::StateValidityChecker {
+ public:
+  WorldValidityChecker(const ompl::base::SpaceInformationPtr& si, const ConfigurationSpace& cs,
+                       collision::CollisionWorld& world);
+  bool isValid(const ompl::base::State* state) const override;
+
+ private:
+  const ConfigurationSpace& cs_;
+  collision::CollisionWorld& world_;
+  mutable std::vector<double> q_;
+};
+
+/// OMPL motion validation = CollisionWorld::check_segment (certified at the padding).
+class CertifiedMotionValidator : public ompl::base::MotionValidator {
+ public:
+  CertifiedMotionValidator(const ompl::base::SpaceInformationPtr& si, const ConfigurationSpace& cs,
+                           collision::CollisionWorld& world);
+  bool checkMotion(const ompl::base::State* s1, const ompl::base::State* s2) const override;
+  bool checkMotion(const ompl::base::State* s1, const ompl::base::State* s2,
+                   std::pair<ompl::base::State*, double>& last_valid) const override;
+
+ private:
+  /// The segment in unwrapped coordinates (continuous joints take the short way round).
+  void endpoints(const ompl::base::State* s1, const ompl::base::State* s2) const;
+  const ConfigurationSpace& cs_;
+  collision::CollisionWorld& world_;
+  mutable std::vector<double> a_, b_;
+};
+
+/// Wraps an angle to [-pi, pi).
+double wrap_angle(double x);
+
+}  // namespace reflexplan::planner::detail
