@@ -54,75 +54,96 @@ void append_mirrored(Profile& dst, const Profile& m, double d) {
 
 template <class F>
 double refine_root(F& f, double a, double b, double fa, double fb) {
+  // Brent's method: inverse quadratic interpolation or secant steps while they shrink the bracket
+  // fast enough, bisection otherwise; a NaN inside the bracket shrinks it towards the finite end.
   if (fa == 0.0) return a;
   if (fb == 0.0) return b;
-  int side = 0;
-  for (int it = 0; it < 200; ++it) {
-    const double width = b - a;
-    if (!(std::abs(width) > 4.0 * std::numeric_limits<double>::epsilon() * std::max(std::abs(a), std::abs(b))) ||
-        std::abs(width) < 1e-300) {
-      break;
+  if (std::abs(fa) < std::abs(fb)) {
+    std::swap(a, b);
+    std::swap(fa, fb);
+  }
+  double c = a, fc = fa, d = b - a, e = d;
+  for (int it = 0; it < 100; ++it) {
+    if ((fb > 0) == (fc > 0)) {
+      c = a;
+      fc = fa;
+      d = e = b - a;
     }
-    double c = (a * fb - b * fa) / (fb - fa);
-    // Fall back to bisection when the secant step leaves the bracket's inner part.
-    if (!(c > std::min(a, b) && c < std::max(a, b)) || it % 4 == 3) c = 0.5 * (a + b);
-    const double fc = f(c);
-    if (std::isnan(fc)) {
-      // NaN inside a bracket: shrink towards the finite end with bisection.
-      const double m = 0.5 * (a + b);
-      const double fm = f(m);
-      if (std::isnan(fm)) return std::abs(fa) < std::abs(fb) ? a : b;
-      if ((fm > 0) == (fa > 0)) {
-        a = m;
-        fa = fm;
-      } else {
-        b = m;
-        fb = fm;
-      }
-      continue;
-    }
-    if (fc == 0.0) return c;
-    if ((fc > 0) == (fb > 0)) {
-      // c replaces b; keep a, with the Anderson–Björck weight when a is kept twice.
-      if (side == -1) {
-        const double m = 1.0 - fc / fb;
-        fa *= m > 0 ? m : 0.5;
-      }
+    if (std::abs(fc) < std::abs(fb)) {
+      a = b;
       b = c;
+      c = a;
+      fa = fb;
       fb = fc;
-      side = -1;
-    } else {
-      if (side == +1) {
-        const double m = 1.0 - fc / fa;
-        fb *= m > 0 ? m : 0.5;
+      fc = fa;
+    }
+    const double tol = 2.0 * std::numeric_limits<double>::epsilon() * std::abs(b) + 1e-300;
+    const double m = 0.5 * (c - b);
+    if (std::abs(m) <= tol || fb == 0.0) return b;
+    if (std::abs(e) >= tol && std::abs(fa) > std::abs(fb)) {
+      double p, q;
+      const double sr = fb / fa;
+      if (a == c) {
+        p = 2.0 * m * sr;
+        q = 1.0 - sr;
+      } else {
+        const double qq = fa / fc, r = fb / fc;
+        p = sr * (2.0 * m * qq * (qq - r) - (b - a) * (r - 1.0));
+        q = (qq - 1.0) * (r - 1.0) * (sr - 1.0);
       }
-      a = c;
-      fa = fc;
-      side = +1;
+      if (p > 0) {
+        q = -q;
+      } else {
+        p = -p;
+      }
+      if (2.0 * p < std::min(3.0 * m * q - std::abs(tol * q), std::abs(e * q))) {
+        e = d;
+        d = p / q;
+      } else {
+        d = m;
+        e = m;
+      }
+    } else {
+      d = m;
+      e = m;
+    }
+    a = b;
+    fa = fb;
+    b += std::abs(d) > tol ? d : (m > 0 ? tol : -tol);
+    fb = f(b);
+    if (std::isnan(fb)) {
+      // Step into an undefined region: fall back to the midpoint of the last bracket.
+      b = a + 0.5 * (c - a);
+      fb = f(b);
+      if (std::isnan(fb)) return std::abs(fa) < std::abs(fc) ? a : c;
+      d = e = b - a;
     }
   }
-  return std::abs(fa) < std::abs(fb) ? a : b;
+  return b;
 }
 
-// Golden-section search for the minimum of |f| on [a, b]; returns the argument.
+// Golden-section search for the minimum of |f| on [a, b], whose ends have the sign `sign`; returns
+// early at the first point of the opposite sign (a root pair is then bracketed on both sides).
 template <class F>
-double minimize_abs(F& f, double a, double b) {
+double minimize_abs(F& f, double a, double b, bool positive) {
   const double g = 0.6180339887498949;
   double c = b - g * (b - a), d = a + g * (b - a);
-  double fc = std::abs(f(c)), fd = std::abs(f(d));
-  for (int it = 0; it < 60; ++it) {
-    if (!(fc < fd)) {  // NaN-safe: prefer moving right when fc is NaN
+  double fc = f(c), fd = f(d);
+  for (int it = 0; it < 36; ++it) {
+    if (!std::isnan(fc) && (fc > 0) != positive) return c;
+    if (!std::isnan(fd) && (fd > 0) != positive) return d;
+    if (!(std::abs(fc) < std::abs(fd))) {  // NaN-safe: prefer moving right when fc is NaN
       a = c;
       c = d;
       fc = fd;
       d = a + g * (b - a);
-      fd = std::abs(f(d));
+      fd = f(d);
     } else {
       b = d;
       d = c;
       fd = fc;
       c = b - g * (b - a);
-      fc = std::abs(f(c));
+      fc = f(c);
     }
   }
   return 0.5 * (a + b);
@@ -184,8 +205,18 @@ int find_roots(F& f, double lo, double hi, double* roots) {
     const int nb = k == 0 ? 1 : kGrid - 2;
     if (std::isnan(fs[k]) || std::isnan(fs[nb]) || (fs[k] > 0) != (fs[nb] > 0)) continue;
     if (!(std::abs(fs[k]) < std::abs(fs[nb]))) continue;
+    {
+      // The parabola through the three grid points nearest to the end, on the end cell.
+      const int n2 = k == 0 ? 2 : kGrid - 3;
+      if (std::isnan(fs[n2])) continue;
+      const double c2 = 0.5 * (fs[k] - 2.0 * fs[nb] + fs[n2]);
+      const double b1 = fs[nb] - fs[k] - c2;
+      const double t = c2 > 0.0 ? std::clamp(-b1 / (2.0 * c2), 0.0, 1.0) : 0.0;
+      const double predicted = fs[k] + (b1 + c2 * t) * t;
+      if ((predicted > 0) == (fs[k] > 0) && std::abs(predicted) > 0.05 * std::abs(fs[k])) continue;
+    }
     const double x0 = std::min(xs[k], xs[nb]), x1 = std::max(xs[k], xs[nb]);
-    const double xm = minimize_abs(f, x0, x1);
+    const double xm = minimize_abs(f, x0, x1, fs[k] > 0);
     const double fx = f(xm);
     if (std::isnan(fx) || fx == 0.0 || (fx > 0) == (fs[k] > 0)) continue;
     add(refine_root(f, x0, xm, f(x0), fx));
@@ -202,9 +233,9 @@ int find_roots(F& f, double lo, double hi, double* roots) {
       const double curvature = fs[k - 1] - 2.0 * fm + fs[k + 1];
       const double slope = 0.5 * (fs[k + 1] - fs[k - 1]);
       const double predicted = curvature != 0.0 ? fm - slope * slope / (2.0 * curvature) : fm;
-      if ((predicted > 0) == (fm > 0) && std::abs(predicted) > 0.25 * std::abs(fm)) continue;
+      if ((predicted > 0) == (fm > 0) && std::abs(predicted) > 0.05 * std::abs(fm)) continue;
     }
-    const double xm = minimize_abs(f, xs[k - 1], xs[k + 1]);
+    const double xm = minimize_abs(f, xs[k - 1], xs[k + 1], fm > 0);
     const double fx = f(xm);
     if (std::isnan(fx)) continue;
     if ((fx > 0) != (fm > 0) || fx == 0.0) {
@@ -214,9 +245,14 @@ int find_roots(F& f, double lo, double hi, double* roots) {
       add(xm);  // a touching root or a near miss: validation decides
     }
   }
-  // The ends of the interval (family boundaries) are candidates too.
-  add(lo);
-  add(hi);
+  // The ends of the interval (family boundaries) are candidates too, when the residual is nearly
+  // zero there compared with its range.
+  double range = 0.0;
+  for (int k = 0; k < kGrid; ++k) {
+    if (!std::isnan(fs[k])) range = std::max(range, std::abs(fs[k]));
+  }
+  if (!std::isnan(fs[0]) && std::abs(fs[0]) <= 1e-6 * range) add(lo);
+  if (!std::isnan(fs[kGrid - 1]) && std::abs(fs[kGrid - 1]) <= 1e-6 * range) add(hi);
   return n;
 }
 

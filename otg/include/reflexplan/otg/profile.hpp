@@ -43,13 +43,13 @@ struct PositionExtrema {
 
 /// A per-DOF profile: `count` constant-jerk segments applied one after another from `start`.
 /// Time-optimal profiles have at most 2 recovery (Variant B) segments plus 7; blended
-/// time-synchronized profiles may have more, hence the headroom.
+/// time-synchronized profiles have at most 2 + 14, hence the headroom.
 ///
 /// The state at the end of every segment is stored, not re-derived by summing: where a segment is
 /// meant to end exactly at zero acceleration or at a limit velocity, that exact state is kept, so
 /// that rounding in the segment durations does not grow quadratically over a long cruise.
 struct Profile {
-  static constexpr std::size_t kMaxSegments = 24;
+  static constexpr std::size_t kMaxSegments = 16;
 
   State start;  ///< set before pushing segments (or use reset)
   std::array<Segment, kMaxSegments> segments{};
