@@ -1,0 +1,63 @@
+// Speed of otg::calculate on the issue's `ruckig` family (Type IV problems: positions N(0, 4²),
+// current v / a and target v N(0, 0.8²) with probabilities 0.9 / 0.8 / 0.7, a_max and j_max
+// U(0.1, 12), v_max U(0.1, 12) + |target v|; time synchronization, position interface) at 1, 3
+// and 7 DOF. Each call is timed on its own: counters mean_us and worst_us (and p99_us) over all
+// calls of the run; the problems are drawn once (seed 1) and cycled.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <vector>
+
+#include "reflexplan/otg/calculator.hpp"
+#include "reflexplan/scenarios/otg_random.hpp"
+
+namespace {
+
+using namespace reflexplan;
+
+std::vector<otg::Input> problems(std::size_t dofs, std::size_t count) {
+  std::vector<otg::Input> out;
+  scenarios::RandomOptions options;
+  options.dofs = dofs;
+  for (std::size_t i = 0; i < count; ++i) {
+    scenarios::Random r(scenarios::problem_seed(1, i));
+    out.push_back(scenarios::random_problem(scenarios::Family::ruckig, r, options));
+  }
+  return out;
+}
+
+void BM_Calculate(benchmark::State& state) {
+  const auto dofs = static_cast<std::size_t>(state.range(0));
+  const std::vector<otg::Input> inputs = problems(dofs, 8192);
+  otg::Trajectory trajectory(dofs);
+  std::vector<double> times;
+  times.reserve(1 << 22);
+  std::size_t k = 0, errors = 0;
+  for (auto _ : state) {
+    const otg::Input& in = inputs[k++ % inputs.size()];
+    const auto t0 = std::chrono::steady_clock::now();
+    const otg::Result r = otg::calculate(in, trajectory);
+    const auto t1 = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(trajectory.duration);
+    errors += otg::is_error(r);
+    if (times.size() < times.capacity()) times.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+  }
+  if (!times.empty()) {
+    double sum = 0;
+    for (double t : times) sum += t;
+    std::vector<double> sorted = times;
+    const std::size_t p99 = sorted.size() * 99 / 100;
+    std::nth_element(sorted.begin(), sorted.begin() + p99, sorted.end());
+    state.counters["mean_us"] = sum / static_cast<double>(times.size());
+    state.counters["p99_us"] = sorted[p99];
+    state.counters["worst_us"] = *std::max_element(times.begin(), times.end());
+  }
+  state.counters["errors"] = static_cast<double>(errors);
+}
+
+BENCHMARK(BM_Calculate)->Arg(1)->Arg(3)->Arg(7)->MinTime(2.0)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,59 @@
+#pragma once
+/// @file
+/// An independent checker of OTG results against the criteria of the seed's ch. 3.3 and issue 2:
+/// target reached, limits held (Variant B rules for starts outside the limits), synchronized,
+/// time-optimal with respect to the reported minimum durations and blocked intervals, exact
+/// evaluation consistent with the segments. Shared by the test suites and `reflexplan otg-soak`.
+///
+/// The checker integrates each DOF's constant-jerk segments itself in long double and finds the
+/// velocity extrema of every segment exactly, so limits are checked at segment boundaries and at
+/// every interior extremum, plus optional dense samples of Trajectory::at_time.
+
+#include <cstdint>
+#include <string>
+
+#include "reflexplan/otg/input.hpp"
+#include "reflexplan/otg/trajectory.hpp"
+
+namespace reflexplan::scenarios {
+
+/// Tolerances (each relative to max(1, |reference value|)) and what to check.
+struct CheckOptions {
+  double position_tolerance = 1e-8;      ///< final position
+  double velocity_tolerance = 1e-8;      ///< final velocity
+  double acceleration_tolerance = 1e-10; ///< final acceleration
+  double limit_tolerance = 1e-9;         ///< velocity, acceleration and jerk limits
+  double time_tolerance = 1e-9;          ///< synchronization instant and time-optimality
+  double evaluation_tolerance = 1e-9;    ///< Trajectory::at_time against the checker's integration
+  /// Uniform samples of Trajectory::at_time over [0, duration] per DOF (0: boundaries only).
+  int dense_samples = 64;
+  /// Check that `duration` is the smallest unblocked duration >= every minimum (criterion i).
+  bool check_time_optimal = true;
+};
+
+/// Returns "" when `trajectory` (the result of calculate(input)) satisfies every check; otherwise
+/// a description of the first violation naming the DOF and the quantity.
+std::string check_trajectory(const otg::Input& input, const otg::Trajectory& trajectory,
+                             const CheckOptions& options = {});
+
+/// The smallest duration >= lower that lies in no enabled DOF's blocked interval (s).
+double first_unblocked_duration(const otg::Input& input, const otg::Trajectory& trajectory, double lower);
+
+/// True when the inputs allow phase synchronization (seed ch. 6): for the enabled DOFs, the
+/// position difference (position interface), current velocity, current acceleration and target
+/// velocity are all multiples of one direction. `direction` (if given, size dofs) receives it.
+bool inputs_collinear(const otg::Input& input, std::vector<double>* direction = nullptr, double tolerance = 1e-12);
+
+/// Checks that the enabled DOFs move on one straight line in position space (phase
+/// synchronization): p(t) - p(0) parallel to the direction, sampled at `samples` instants.
+std::string check_straight(const otg::Input& input, const otg::Trajectory& trajectory, int samples = 64,
+                           double tolerance = 1e-9);
+
+/// Bitwise comparison of two trajectories (durations, blocked intervals, profiles).
+bool bit_identical(const otg::Trajectory& a, const otg::Trajectory& b);
+
+/// Mirrors a problem through the origin (positions, velocities, accelerations negated; the
+/// directional limits swapped). The mirrored problem has the same durations.
+otg::Input mirrored(const otg::Input& input);
+
+}  // namespace reflexplan::scenarios

@@ -1,0 +1,164 @@
+#include "reflexplan/scenarios/otg_property.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "reflexplan/otg/calculator.hpp"
+#include "reflexplan/scenarios/otg_json.hpp"
+
+namespace reflexplan::scenarios {
+
+namespace {
+
+std::string num(double x) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%.17g", x);
+  return b;
+}
+
+bool close(double a, double b, double rel) { return std::abs(a - b) <= rel * std::max(1.0, std::abs(b)); }
+
+// The state of every DOF at time t of `traj` as the current state of a copy of `in`.
+otg::Input state_at(const otg::Input& in, const otg::Trajectory& traj, double t) {
+  otg::Input next = in;
+  traj.at_time(t, next.current_position.data(), next.current_velocity.data(), next.current_acceleration.data());
+  if (in.minimum_duration) next.minimum_duration = std::max(0.0, *in.minimum_duration - t);
+  return next;
+}
+
+}  // namespace
+
+std::string check_problem(const otg::Input& in, Random& random, const PropertyOptions& o) {
+  otg::Trajectory traj(in.dofs());
+  std::string reason;
+  const otg::Result r = otg::calculate(in, traj, &reason);
+  if (otg::is_error(r)) return std::string("[calculate] ") + otg::to_string(r) + ": " + reason;
+  if (std::string e = check_trajectory(in, traj, o.check); !e.empty()) return "[valid] " + e;
+
+  if (o.determinism) {
+    otg::Trajectory again(in.dofs());
+    otg::calculate(in, again);
+    if (!bit_identical(traj, again)) return "[determinism] two calculations of the same input differ";
+  }
+
+  const double T = traj.duration;
+  // Without synchronization, a DOF that has finished moves on at its target velocity and leaves
+  // its target: consistency holds until the first DOF finishes.
+  double horizon = T;
+  if (in.synchronization == otg::Synchronization::none) {
+    for (std::size_t i = 0; i < in.dofs(); ++i) {
+      if (in.enabled[i] && traj.min_durations[i] > 0) horizon = std::min(horizon, traj.min_durations[i]);
+    }
+  }
+  for (int k = 0; k < o.consistency_points && horizon > 0; ++k) {
+    const double t = random.uniform(0.0, horizon);
+    const otg::Input mid = state_at(in, traj, t);
+    otg::Trajectory rest(in.dofs());
+    const otg::Result rr = otg::calculate(mid, rest, &reason);
+    if (otg::is_error(rr)) {
+      return "[consistency] calculate from the state at t=" + num(t) + " failed: " + otg::to_string(rr) + ": " + reason;
+    }
+    if (!close(rest.duration, T - t, o.check.time_tolerance) && !close(rest.duration + t, T, o.check.time_tolerance)) {
+      return "[consistency] from the state at t=" + num(t) + " the duration is " + num(rest.duration) +
+             ", expected " + num(T - t) + " (drift " + num(rest.duration + t - T) + ")";
+    }
+    if (o.strict_consistency) {
+      const std::size_t n = in.dofs();
+      std::vector<double> p0(n), v0(n), a0(n), p1(n), v1(n), a1(n);
+      for (int s = 0; s <= 32; ++s) {
+        const double tau = rest.duration * s / 32;
+        traj.at_time(t + tau, p0.data(), v0.data(), a0.data());
+        rest.at_time(tau, p1.data(), v1.data(), a1.data());
+        for (std::size_t i = 0; i < n; ++i) {
+          const double tol = o.check.evaluation_tolerance;
+          if (!close(p1[i], p0[i], tol) || !close(v1[i], v0[i], tol) || !close(a1[i], a0[i], tol)) {
+            return "[strict-consistency] recalculated at t=" + num(t) + ", DOF " + std::to_string(i) + " at t=" +
+                   num(t + tau) + " is (" + num(p1[i]) + ", " + num(v1[i]) + ", " + num(a1[i]) + "), first trajectory (" +
+                   num(p0[i]) + ", " + num(v0[i]) + ", " + num(a0[i]) + ")";
+          }
+        }
+      }
+    }
+  }
+
+  if (o.mirror) {
+    const otg::Input m = mirrored(in);
+    otg::Trajectory mt(in.dofs());
+    const otg::Result mr = otg::calculate(m, mt, &reason);
+    if (otg::is_error(mr)) return std::string("[mirror] mirrored problem failed: ") + otg::to_string(mr) + ": " + reason;
+    if (!close(mt.duration, T, o.check.time_tolerance)) {
+      return "[mirror] mirrored duration " + num(mt.duration) + ", original " + num(T);
+    }
+    for (std::size_t i = 0; i < in.dofs(); ++i) {
+      if (!close(mt.min_durations[i], traj.min_durations[i], o.check.time_tolerance)) {
+        return "[mirror] DOF " + std::to_string(i) + ": mirrored min_duration " + num(mt.min_durations[i]) +
+               ", original " + num(traj.min_durations[i]);
+      }
+    }
+  }
+
+  if (o.reversal && in.control_interface == otg::ControlInterface::position) {
+    for (std::size_t i = 0; i < in.dofs(); ++i) {
+      const double vmin = in.min_velocity_of(i), vmax = in.max_velocity[i];
+      const double v0 = in.current_velocity[i];
+      if (!in.enabled[i] || in.current_acceleration[i] != 0.0 || v0 > vmax || v0 < vmin) continue;
+      otg::Input rev(1);
+      rev.current_position[0] = in.target_position[i];
+      rev.current_velocity[0] = -in.target_velocity[i];
+      rev.current_acceleration[0] = 0.0;
+      rev.target_position[0] = in.current_position[i];
+      rev.target_velocity[0] = -v0;
+      rev.max_velocity[0] = -vmin;
+      rev.max_acceleration[0] = in.max_acceleration[i];
+      rev.max_jerk[0] = in.max_jerk[i];
+      if (in.min_velocity) rev.min_velocity = std::vector<double>{-vmax};
+      if (in.min_acceleration) rev.min_acceleration = std::vector<double>{in.min_acceleration_of(i)};
+      otg::Trajectory rt(1);
+      const otg::Result rr = otg::calculate(rev, rt, &reason);
+      if (otg::is_error(rr)) {
+        return "[reversal] DOF " + std::to_string(i) + ": time-reversed problem failed: " + otg::to_string(rr) + ": " +
+               reason + " " + otg_input_line(rev);
+      }
+      if (!close(rt.min_durations[0], traj.min_durations[i], o.check.time_tolerance)) {
+        return "[reversal] DOF " + std::to_string(i) + ": min_duration " + num(traj.min_durations[i]) +
+               ", time-reversed problem " + num(rt.min_durations[0]) + " " + otg_input_line(rev);
+      }
+    }
+  }
+
+  if (o.step2_probe && in.synchronization != otg::Synchronization::none) {
+    // One duration beyond the optimum, and one inside a blocked interval when there is one.
+    double probes[2] = {T + random.uniform(0.0, 2.0) * std::max(T, 0.01), -1.0};
+    for (std::size_t i = 0; i < in.dofs() && probes[1] < 0; ++i) {
+      const otg::BlockedIntervals& b = traj.blocked_intervals[i];
+      if (in.enabled[i] && b.count > 0 && b.intervals[0].end > T) {
+        probes[1] = std::max(T, b.intervals[0].begin) + random.uniform() * (b.intervals[0].end - std::max(T, b.intervals[0].begin));
+      }
+    }
+    for (double probe : probes) {
+      if (probe < 0) continue;
+      otg::Input slow = in;
+      slow.minimum_duration = std::max(probe, in.minimum_duration.value_or(0.0));
+      otg::Trajectory st(in.dofs());
+      const otg::Result sr = otg::calculate(slow, st, &reason);
+      if (otg::is_error(sr)) {
+        return "[step2] with minimum_duration " + num(*slow.minimum_duration) + ": " + otg::to_string(sr) + ": " + reason;
+      }
+      if (std::string e = check_trajectory(slow, st, o.check); !e.empty()) {
+        return "[step2] with minimum_duration " + num(*slow.minimum_duration) + ": " + e;
+      }
+    }
+  }
+  return {};
+}
+
+std::string failure_line(const otg::Input& input, const std::string& failure) {
+  std::string line = otg_input_line(input);
+  line.pop_back();
+  line += ",\"failure\":" + nlohmann::json(failure).dump() + "}";
+  return line;
+}
+
+}  // namespace reflexplan::scenarios

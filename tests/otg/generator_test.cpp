@@ -1,0 +1,242 @@
+// The per-cycle generator: outputs fed back for the whole motion (criterion iv: no recalculation,
+// no drift, the first trajectory reproduced), recalculation every cycle from the fed-back state
+// (memorylessness), and target switches and limit changes at random cycles mid-motion with the
+// continuity contract |Δa| <= j_max Δt and a valid new trajectory from the switch state.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "reflexplan/otg/calculator.hpp"
+#include "reflexplan/otg/generator.hpp"
+#include "reflexplan/scenarios/otg_check.hpp"
+#include "test_support.hpp"
+
+namespace {
+
+using namespace reflexplan;
+using reflexplan::testing::problem_count;
+using reflexplan::testing::run_problems;
+using scenarios::Family;
+
+std::string fmt(const char* f, double a, double b = 0, double c = 0, double d = 0) {
+  char buf[300];
+  std::snprintf(buf, sizeof buf, f, a, b, c, d);
+  return buf;
+}
+
+bool close(double x, double y, double rel) { return std::abs(x - y) <= rel * std::max(1.0, std::abs(y)); }
+
+Family family_of(std::uint64_t i) { return i % 3 == 0 ? Family::ruckig : i % 3 == 1 ? Family::book : Family::edge; }
+
+// A cycle time giving a few hundred cycles for the motion.
+double cycle_for(double duration, double cycles) { return std::clamp(duration / cycles, 1e-3, 10.0); }
+
+// Continuity of consecutive generator states: |Δa| <= j Δt, |Δv| and |Δp| bounded accordingly.
+std::string continuity(const otg::Input& before, const otg::Output& after, const otg::Input& limits, double dt) {
+  for (std::size_t i = 0; i < before.dofs(); ++i) {
+    const double j = limits.max_jerk[i];
+    const double a0 = before.current_acceleration[i], a1 = after.new_acceleration[i];
+    const double v0 = before.current_velocity[i], v1 = after.new_velocity[i];
+    const double da = std::abs(a1 - a0), dv = std::abs(v1 - v0), dp = std::abs(after.new_position[i] - before.current_position[i]);
+    const double amax = std::max(std::abs(a0), std::abs(a1)) + j * dt;
+    const double vmax = std::max(std::abs(v0), std::abs(v1)) + amax * dt;
+    if (da > j * dt * (1 + 1e-9) + 1e-12 * std::max(1.0, std::abs(a0))) {
+      return "DOF " + std::to_string(i) + fmt(": |Δa| = %.17g > j_max Δt = %.17g", da, j * dt);
+    }
+    if (dv > amax * dt * (1 + 1e-9) + 1e-12 * std::max(1.0, std::abs(v0))) {
+      return "DOF " + std::to_string(i) + fmt(": |Δv| = %.17g exceeds %.17g", dv, amax * dt);
+    }
+    if (dp > vmax * dt * (1 + 1e-9) + 1e-12 * std::max(1.0, std::abs(before.current_position[i]))) {
+      return "DOF " + std::to_string(i) + fmt(": |Δp| = %.17g exceeds %.17g", dp, vmax * dt);
+    }
+  }
+  return {};
+}
+
+// Outputs fed back for the whole motion: the generator never recalculates, follows the first
+// trajectory exactly, and reports `finished` in the first cycle at or after its duration.
+TEST(OtgGenerator, FeedbackReproducesTrajectoryWithoutDrift) {
+  run_problems("feedback", 11, problem_count(3000), [](std::uint64_t i, scenarios::Random& r) -> std::string {
+    otg::Input in = scenarios::random_problem(family_of(i), r, scenarios::RandomOptions::all());
+    const otg::Input original = in;
+    otg::Trajectory first(in.dofs());
+    std::string reason;
+    if (otg::is_error(otg::calculate(in, first, &reason))) return scenarios::failure_line(in, reason);
+    const double dt = cycle_for(first.duration, 400);
+    otg::Generator gen(in.dofs(), dt);
+    otg::Output out(in.dofs());
+    const long long expected_cycles = std::max(1LL, static_cast<long long>(std::ceil(first.duration / dt - 1e-9)));
+    std::vector<double> p(in.dofs()), v(in.dofs()), a(in.dofs());
+    for (long long k = 1; k <= expected_cycles + 1; ++k) {
+      const otg::Input before = in;
+      const otg::Result res = gen.update(in, out);
+      if (otg::is_error(res)) return scenarios::failure_line(original, std::string("update failed: ") + out.error);
+      if (out.new_calculation != (k == 1)) {
+        return scenarios::failure_line(original, fmt("cycle %.0f: new_calculation = %.0f with the outputs fed back", k, out.new_calculation));
+      }
+      if (k == 1 && !scenarios::bit_identical(out.trajectory, first)) {
+        return scenarios::failure_line(original, "the generator's trajectory differs from calculate's");
+      }
+      first.at_time(k * dt, p, v, a);
+      for (std::size_t d = 0; d < in.dofs(); ++d) {
+        if (!close(out.new_position[d], p[d], 1e-9) || !close(out.new_velocity[d], v[d], 1e-9) ||
+            !close(out.new_acceleration[d], a[d], 1e-9)) {
+          return scenarios::failure_line(original, fmt("cycle %.0f: the output leaves the first trajectory", k));
+        }
+      }
+      if (std::string e = continuity(before, out, in, dt); !e.empty()) return scenarios::failure_line(original, e);
+      const bool finished = res == otg::Result::finished;
+      // Where the duration is (nearly) a multiple of the cycle, either of the two cycles is right.
+      const bool may_finish = k * dt >= first.duration - 1e-9 * std::max(1.0, first.duration);
+      const bool must_finish = k * dt >= first.duration + 1e-9 * std::max(1.0, first.duration);
+      if (finished && !may_finish) return scenarios::failure_line(original, fmt("finished at cycle %.0f of %.0f", k, expected_cycles));
+      if (!finished && must_finish) {
+        return scenarios::failure_line(original, fmt("not finished at cycle %.0f (t=%.17g), duration %.17g", k, k * dt, first.duration));
+      }
+      out.pass_to_input(in);
+      if (finished) break;
+    }
+    return {};
+  });
+}
+
+// Memorylessness in the generator's use: recalculating from the fed-back state every cycle
+// reproduces the first trajectory to 1e-9 and the finish instant does not drift.
+TEST(OtgGenerator, RecalculationEveryCycleDoesNotDrift) {
+  run_problems("recalculate-every-cycle", 12, problem_count(400), [](std::uint64_t i, scenarios::Random& r) -> std::string {
+    scenarios::RandomOptions options = scenarios::RandomOptions::all();
+    options.p_minimum_duration = 0;  // a minimum duration is relative to each calculation
+    options.p_none = 0;              // unsynchronized DOFs that finish early leave their targets
+    otg::Input in = scenarios::random_problem(family_of(i), r, options);
+    const otg::Input original = in;
+    otg::Trajectory first(in.dofs()), fresh(in.dofs());
+    std::string reason;
+    if (otg::is_error(otg::calculate(in, first, &reason))) return scenarios::failure_line(in, reason);
+    const double dt = cycle_for(first.duration, 200);
+    std::vector<double> p(in.dofs()), v(in.dofs()), a(in.dofs());
+    for (long long k = 1; (k - 1) * dt < first.duration; ++k) {
+      if (otg::is_error(otg::calculate(in, fresh, &reason))) {
+        return scenarios::failure_line(original, fmt("cycle %.0f: ", k) + reason);
+      }
+      const double elapsed = (k - 1) * dt;
+      if (!close(fresh.duration + elapsed, first.duration, 1e-9)) {
+        return scenarios::failure_line(original, fmt("cycle %.0f: remaining duration %.17g + elapsed %.17g != %.17g", k,
+                                                     fresh.duration, elapsed, first.duration));
+      }
+      fresh.at_time(dt, in.current_position, in.current_velocity, in.current_acceleration);
+      first.at_time(k * dt, p, v, a);
+      for (std::size_t d = 0; d < in.dofs(); ++d) {
+        if (!close(in.current_position[d], p[d], 1e-9) || !close(in.current_velocity[d], v[d], 1e-9) ||
+            !close(in.current_acceleration[d], a[d], 1e-9)) {
+          return scenarios::failure_line(
+              original, "DOF " + std::to_string(d) +
+                            fmt(": at cycle %.0f the recalculated state (p=%.17g) leaves the first trajectory (p=%.17g)", k,
+                                in.current_position[d], p[d]));
+        }
+      }
+    }
+    return {};
+  });
+}
+
+// Runs the generator from `in`; at cycle `switch_cycle` replaces the target (and/or limits) by
+// `next`'s; checks continuity every cycle and the new trajectory from the switch state.
+std::string run_with_switch(const otg::Input& start, const otg::Input& next, double dt, long long switch_cycle) {
+  otg::Input in = start;
+  otg::Generator gen(in.dofs(), dt);
+  otg::Output out(in.dofs());
+  bool switched = false;
+  long long cycles_after = 0, expected_after = -1;
+  double new_duration = 0;
+  for (long long k = 1; k < 100000; ++k) {
+    if (k == switch_cycle) {
+      otg::Input s = next;
+      s.current_position = in.current_position;
+      s.current_velocity = in.current_velocity;
+      s.current_acceleration = in.current_acceleration;
+      in = s;
+      switched = true;
+    }
+    const otg::Input before = in;
+    const otg::Result res = gen.update(in, out);
+    if (otg::is_error(res)) return std::string("update failed: ") + out.error + " at " + scenarios::otg_input_line(in);
+    if (switched && cycles_after == 0) {
+      if (!out.new_calculation) return "no recalculation at the switch";
+      if (std::string e = scenarios::check_trajectory(in, out.trajectory); !e.empty()) {
+        return "trajectory from the switch state: " + e + "\n" + scenarios::otg_input_line(in);
+      }
+      new_duration = out.trajectory.duration;
+      expected_after = std::max(1LL, static_cast<long long>(std::ceil(new_duration / dt - 1e-9)));
+    } else if (k > 1 && out.new_calculation) {
+      return fmt("recalculation at cycle %.0f without a change of input", k);
+    }
+    if (std::string e = continuity(before, out, in, dt); !e.empty()) {
+      return fmt("cycle %.0f (switch at %.0f): ", k, switch_cycle) + e;
+    }
+    out.pass_to_input(in);
+    if (switched) ++cycles_after;
+    if (res == otg::Result::finished && (switched || switch_cycle > 1e9)) {
+      if (switched && std::abs(cycles_after - expected_after) > 1) {
+        return fmt("finished %.0f cycles after the switch, the new duration %.17g needs %.0f", cycles_after, new_duration,
+                   expected_after);
+      }
+      return {};
+    }
+    if (res == otg::Result::finished && !switched && k < switch_cycle) {
+      // Finished before the switch: keep cycling at the target (a standstill or constant velocity).
+    }
+  }
+  return "did not finish";
+}
+
+TEST(OtgGenerator, TargetSwitchMidMotion) {
+  run_problems("target-switch", 13, problem_count(3000), [](std::uint64_t i, scenarios::Random& r) -> std::string {
+    scenarios::RandomOptions options = scenarios::RandomOptions::all();
+    options.p_minimum_duration = 0;
+    const Family f = family_of(i);
+    otg::Input a = scenarios::random_problem(f, r, options);
+    options.dofs = a.dofs();
+    otg::Input b = scenarios::random_problem(f, r, options);
+    // Keep a's limits: only the target, the synchronization and the interface switch.
+    b.max_velocity = a.max_velocity, b.max_acceleration = a.max_acceleration, b.max_jerk = a.max_jerk;
+    b.min_velocity = a.min_velocity, b.min_acceleration = a.min_acceleration;
+    for (std::size_t d = 0; d < b.dofs(); ++d) {
+      b.target_velocity[d] = std::clamp(b.target_velocity[d], b.min_velocity_of(d), b.max_velocity[d]);
+    }
+    otg::Trajectory t(a.dofs());
+    std::string reason;
+    if (otg::is_error(otg::calculate(a, t, &reason))) return scenarios::failure_line(a, reason);
+    const double dt = cycle_for(t.duration, 300);
+    const long long at = 1 + static_cast<long long>(r.uniform() * std::max(1.0, t.duration / dt));
+    const std::string e = run_with_switch(a, b, dt, at);
+    return e.empty() ? e : scenarios::failure_line(a, fmt("switch at cycle %.0f, dt %.17g: ", at, dt) + e + "\nswitch to " + scenarios::otg_input_line(b));
+  });
+}
+
+TEST(OtgGenerator, LimitChangeMidMotion) {
+  run_problems("limit-change", 14, problem_count(3000), [](std::uint64_t i, scenarios::Random& r) -> std::string {
+    scenarios::RandomOptions options = scenarios::RandomOptions::all();
+    options.p_minimum_duration = 0;
+    otg::Input a = scenarios::random_problem(family_of(i), r, options);
+    otg::Input b = a;
+    // New limits, often below the current velocity or acceleration (Variant B from the switch on).
+    for (std::size_t d = 0; d < b.dofs(); ++d) {
+      b.max_velocity[d] *= r.uniform(0.2, 2.0);
+      b.max_acceleration[d] *= r.uniform(0.2, 2.0);
+      b.max_jerk[d] *= r.uniform(0.2, 2.0);
+      if (b.min_velocity) (*b.min_velocity)[d] *= r.uniform(0.2, 2.0);
+      if (b.min_acceleration) (*b.min_acceleration)[d] *= r.uniform(0.2, 2.0);
+      b.target_velocity[d] = std::clamp(b.target_velocity[d], b.min_velocity_of(d), b.max_velocity[d]);
+    }
+    otg::Trajectory t(a.dofs());
+    std::string reason;
+    if (otg::is_error(otg::calculate(a, t, &reason))) return scenarios::failure_line(a, reason);
+    const double dt = cycle_for(t.duration, 300);
+    const long long at = 1 + static_cast<long long>(r.uniform() * std::max(1.0, t.duration / dt));
+    const std::string e = run_with_switch(a, b, dt, at);
+    return e.empty() ? e : scenarios::failure_line(a, fmt("limit change at cycle %.0f, dt %.17g: ", at, dt) + e + "\nnew limits " + scenarios::otg_input_line(b));
+  });
+}
+
+}  // namespace

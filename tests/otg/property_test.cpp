@@ -1,0 +1,203 @@
+// Property tests on random problems of the issue's families (ruckig, book, edge) across every
+// option: synchronization time/phase/none, position/velocity interfaces, disabled DOFs,
+// directional limits, out-of-limit starts (Variant B), minimum durations. Each problem goes through
+// scenarios::check_problem (validity, time-optimality w.r.t. the reported minima and blocked
+// intervals, determinism, consistency from mid-trajectory states, mirror and time-reversal
+// symmetry, Step 2 probes), plus independent closed-form certificates and scale invariance.
+// Failures print REFLEXPLAN_SEED and the problem's JSON line; REFLEXPLAN_PROPERTY_SCALE scales the
+// problem counts.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "reflexplan/otg/calculator.hpp"
+#include "reflexplan/scenarios/otg_check.hpp"
+#include "test_support.hpp"
+
+namespace {
+
+using namespace reflexplan;
+using reflexplan::testing::problem_count;
+using reflexplan::testing::run_problems;
+using scenarios::Family;
+
+std::string family_check(Family family, const scenarios::RandomOptions& options, const scenarios::PropertyOptions& po,
+                         scenarios::Random& random) {
+  const otg::Input in = scenarios::random_problem(family, random, options);
+  const std::string failure = scenarios::check_problem(in, random, po);
+  return failure.empty() ? failure : scenarios::failure_line(in, failure);
+}
+
+TEST(OtgProperty, RuckigFamilyAllOptions) {
+  run_problems("ruckig/all", 1, problem_count(30000), [](std::uint64_t, scenarios::Random& r) {
+    return family_check(Family::ruckig, scenarios::RandomOptions::all(), {}, r);
+  });
+}
+
+TEST(OtgProperty, BookFamilyAllOptions) {
+  run_problems("book/all", 2, problem_count(30000), [](std::uint64_t, scenarios::Random& r) {
+    return family_check(Family::book, scenarios::RandomOptions::all(), {}, r);
+  });
+}
+
+TEST(OtgProperty, EdgeFamilyAllOptions) {
+  run_problems("edge/all", 3, problem_count(30000), [](std::uint64_t, scenarios::Random& r) {
+    return family_check(Family::edge, scenarios::RandomOptions::all(), {}, r);
+  });
+}
+
+// The families exactly as the issue describes them (time synchronization, position interface).
+TEST(OtgProperty, FamiliesPlain) {
+  run_problems("plain", 4, problem_count(12000), [](std::uint64_t i, scenarios::Random& r) {
+    const Family f = i % 3 == 0 ? Family::ruckig : i % 3 == 1 ? Family::book : Family::edge;
+    return family_check(f, {}, {}, r);
+  });
+}
+
+// Memorylessness: a fresh calculation from any state on the trajectory reproduces its rest.
+TEST(OtgProperty, RecalculationReproducesTrajectory) {
+  scenarios::PropertyOptions po;
+  po.strict_consistency = true;
+  po.consistency_points = 3;
+  po.mirror = po.reversal = po.step2_probe = false;
+  run_problems("strict-consistency", 5, problem_count(4000), [&](std::uint64_t i, scenarios::Random& r) {
+    const Family f = i % 3 == 0 ? Family::ruckig : i % 3 == 1 ? Family::book : Family::edge;
+    return family_check(f, scenarios::RandomOptions::all(), po, r);
+  });
+}
+
+// Rest-to-rest, symmetric limits: the textbook closed form of the time-optimal duration.
+double rest_to_rest_duration(double distance, double v, double a, double j) {
+  const double d = std::abs(distance);
+  if (d == 0) return 0;
+  if (v * j >= a * a) {
+    const double t_acc = v / a + a / j;  // time to reach v (a reached)
+    if (d >= v * t_acc) return d / v + t_acc;
+    if (d >= 2 * a * a * a / (j * j)) {
+      // Peak velocity vp with vp (vp/a + a/j) = d.
+      const double vp = (-a / j + std::sqrt(a * a / (j * j) + 4 * d / a)) / (2 / a);
+      return 2 * (vp / a + a / j);
+    }
+  } else {
+    const double t_acc = 2 * std::sqrt(v / j);  // a not reached
+    if (d >= v * t_acc) return d / v + t_acc;
+  }
+  return 4 * std::cbrt(d / (2 * j));
+}
+
+TEST(OtgProperty, RestToRestMatchesClosedForm) {
+  run_problems("rest-to-rest", 6, problem_count(10000), [](std::uint64_t, scenarios::Random& r) -> std::string {
+    otg::Input in(1);
+    in.current_position[0] = r.uniform(-10, 10);
+    in.target_position[0] = in.current_position[0] + (r.chance(0.5) ? 1 : -1) * std::pow(10.0, r.uniform(-3, 3));
+    in.max_velocity[0] = std::pow(10.0, r.uniform(-3, 3));
+    in.max_acceleration[0] = std::pow(10.0, r.uniform(-3, 3));
+    in.max_jerk[0] = std::pow(10.0, r.uniform(-3, 3));
+    otg::Trajectory t(1);
+    std::string reason;
+    if (otg::is_error(otg::calculate(in, t, &reason))) return scenarios::failure_line(in, reason);
+    const double expected = rest_to_rest_duration(in.target_position[0] - in.current_position[0], in.max_velocity[0],
+                                                  in.max_acceleration[0], in.max_jerk[0]);
+    if (std::abs(t.min_durations[0] - expected) > 1e-9 * std::max(1.0, expected)) {
+      char b[160];
+      std::snprintf(b, sizeof b, "min_duration %.17g, closed form %.17g", t.min_durations[0], expected);
+      return scenarios::failure_line(in, b);
+    }
+    if (std::string e = scenarios::check_trajectory(in, t); !e.empty()) return scenarios::failure_line(in, e);
+    return {};
+  });
+}
+
+// Velocity interface from constant velocity: |Δv|/a + a/j or 2 sqrt(|Δv|/j).
+TEST(OtgProperty, VelocityChangeMatchesClosedForm) {
+  run_problems("velocity-change", 7, problem_count(5000), [](std::uint64_t, scenarios::Random& r) -> std::string {
+    otg::Input in(1);
+    in.control_interface = otg::ControlInterface::velocity;
+    in.max_velocity[0] = std::pow(10.0, r.uniform(-3, 3));
+    in.max_acceleration[0] = std::pow(10.0, r.uniform(-3, 3));
+    in.max_jerk[0] = std::pow(10.0, r.uniform(-3, 3));
+    in.current_position[0] = r.uniform(-10, 10);
+    in.current_velocity[0] = r.uniform(-1, 1) * in.max_velocity[0];
+    in.target_velocity[0] = r.uniform(-1, 1) * in.max_velocity[0];
+    const double dv = std::abs(in.target_velocity[0] - in.current_velocity[0]);
+    const double a = in.max_acceleration[0], j = in.max_jerk[0];
+    const double expected = dv >= a * a / j ? dv / a + a / j : 2 * std::sqrt(dv / j);
+    otg::Trajectory t(1);
+    std::string reason;
+    if (otg::is_error(otg::calculate(in, t, &reason))) return scenarios::failure_line(in, reason);
+    if (std::abs(t.min_durations[0] - expected) > 1e-9 * std::max(1.0, expected)) {
+      char b[160];
+      std::snprintf(b, sizeof b, "min_duration %.17g, closed form %.17g", t.min_durations[0], expected);
+      return scenarios::failure_line(in, b);
+    }
+    if (std::string e = scenarios::check_trajectory(in, t); !e.empty()) return scenarios::failure_line(in, e);
+    return {};
+  });
+}
+
+// Scale invariance over the numerical range: positions scaled by sp and time by st (velocities by
+// sp/st, ...) scale every duration by st. Limits stay within [1e-3, 1e3]; durations reach hours.
+TEST(OtgProperty, ScaleInvarianceOverTheRange) {
+  run_problems("scaled", 8, problem_count(8000), [](std::uint64_t, scenarios::Random& r) -> std::string {
+    scenarios::RandomOptions options = scenarios::RandomOptions::all();
+    options.p_minimum_duration = 0;
+    const otg::Input base = scenarios::random_problem(Family::ruckig, r, options);
+    double sp = 1, st = 1;
+    for (int attempt = 0; attempt < 100; ++attempt) {
+      sp = std::pow(10.0, r.uniform(-3, 3));
+      st = std::pow(10.0, r.uniform(-1, 3.5));
+      bool in_range = true;
+      for (std::size_t i = 0; i < base.dofs(); ++i) {
+        for (double lim : {base.max_velocity[i] * sp / st, base.max_acceleration[i] * sp / (st * st),
+                           base.max_jerk[i] * sp / (st * st * st)}) {
+          in_range = in_range && lim >= 1e-3 && lim <= 1e3;
+        }
+      }
+      if (in_range) break;
+      sp = st = 1;
+    }
+    otg::Input in = base;
+    auto scale = [](std::vector<double>& x, double f) {
+      for (double& c : x) c *= f;
+    };
+    scale(in.current_position, sp), scale(in.target_position, sp);
+    scale(in.current_velocity, sp / st), scale(in.target_velocity, sp / st), scale(in.max_velocity, sp / st);
+    scale(in.current_acceleration, sp / (st * st)), scale(in.max_acceleration, sp / (st * st));
+    scale(in.max_jerk, sp / (st * st * st));
+    if (in.min_velocity) scale(*in.min_velocity, sp / st);
+    if (in.min_acceleration) scale(*in.min_acceleration, sp / (st * st));
+    otg::Trajectory tb(base.dofs()), ts(in.dofs());
+    std::string reason;
+    if (otg::is_error(otg::calculate(base, tb, &reason))) return scenarios::failure_line(base, reason);
+    if (otg::is_error(otg::calculate(in, ts, &reason))) return scenarios::failure_line(in, reason);
+    if (std::abs(ts.duration - st * tb.duration) > 1e-9 * std::max(1.0, st * tb.duration)) {
+      char b[200];
+      std::snprintf(b, sizeof b, "scaled by sp=%.6g st=%.6g: duration %.17g, expected %.17g", sp, st, ts.duration,
+                    st * tb.duration);
+      return scenarios::failure_line(in, b);
+    }
+    if (std::string e = scenarios::check_trajectory(in, ts); !e.empty()) return scenarios::failure_line(in, e);
+    return {};
+  });
+}
+
+// Phase synchronization on collinear inputs gives a straight path in position space.
+TEST(OtgProperty, PhaseSynchronizationIsStraight) {
+  run_problems("phase-straight", 9, problem_count(6000), [](std::uint64_t i, scenarios::Random& r) -> std::string {
+    scenarios::RandomOptions options;
+    options.p_phase = 1.0;
+    options.p_collinear = 1.0;
+    options.p_velocity_interface = 0.2;
+    const Family f = i % 3 == 0 ? Family::ruckig : i % 3 == 1 ? Family::book : Family::edge;
+    const otg::Input in = scenarios::random_problem(f, r, options);
+    if (!scenarios::inputs_collinear(in, nullptr, 1e-13)) return {};
+    otg::Trajectory t(in.dofs());
+    std::string reason;
+    if (otg::is_error(otg::calculate(in, t, &reason))) return scenarios::failure_line(in, reason);
+    if (std::string e = scenarios::check_trajectory(in, t); !e.empty()) return scenarios::failure_line(in, e);
+    if (std::string e = scenarios::check_straight(in, t); !e.empty()) return scenarios::failure_line(in, e);
+    return {};
+  });
+}
+
+}  // namespace
