@@ -346,6 +346,7 @@ bool valid_profile(const Profile& p, const Target& target, const DofLimits& l) {
   // The largest position magnitude along the profile: the scale of its rounding errors.
   double magnitude = std::max(std::abs(s.position), std::abs(target.position));
   double span = 0.0;  // the scale of the displacement itself
+  double a_scale = 1.0, v_scale = 1.0, p_scale = 1.0;
   bool returning = s.velocity > l.vmax + vtol_hi || s.velocity < l.vmin - vtol_lo;
   double worst = s.velocity;
   auto velocity_ok = [&](double v) {
@@ -369,16 +370,19 @@ bool valid_profile(const Profile& p, const Target& target, const DofLimits& l) {
       const double tz = -s.acceleration / seg.jerk;
       if (tz > 0.0 && tz < seg.duration && !velocity_ok(integrate(s, seg.jerk, tz).velocity)) return false;
     }
-    // Stored end states may only correct rounding of the integrated ones.
+    // Stored end states may only correct rounding of the integrated ones, relative to the scale the
+    // motion has had so far (rounding accumulates along the profile).
     const State e = integrate(s, seg.jerk, seg.duration);
     const State& stored = p.ends[k];
     const double t = seg.duration;
     const double amag = std::max(std::abs(s.acceleration), std::abs(e.acceleration));
     const double vmag = std::max(std::abs(s.velocity), std::abs(e.velocity));
-    if (std::abs(e.acceleration - stored.acceleration) > 1e-12 * std::max({1.0, amag, l.jerk * t}) ||
-        std::abs(e.velocity - stored.velocity) > 1e-11 * std::max({1.0, vmag, amag * t, l.jerk * t * t}) ||
-        std::abs(e.position - stored.position) >
-            1e-11 * std::max({1.0, std::abs(s.position), std::abs(e.position), vmag * t, amag * t * t})) {
+    a_scale = std::max({a_scale, amag, l.jerk * t});
+    v_scale = std::max({v_scale, vmag, amag * t, l.jerk * t * t});
+    p_scale = std::max({p_scale, std::abs(s.position), std::abs(e.position), vmag * t, amag * t * t});
+    if (std::abs(e.acceleration - stored.acceleration) > 1e-12 * a_scale ||
+        std::abs(e.velocity - stored.velocity) > 1e-11 * v_scale ||
+        std::abs(e.position - stored.position) > 1e-11 * p_scale) {
       return false;
     }
     magnitude = std::max(magnitude, std::abs(stored.position));
