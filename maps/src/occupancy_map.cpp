@@ -106,16 +106,17 @@ Aabb OccupancyMap::insert(const Primitive& primitive, Voxelization mode) {
   return insert_primitive(*tree_, primitive, mode);
 }
 
-Aabb OccupancyMap::clear(const Aabb& box) {
+Aabb OccupancyMap::clear(const Aabb& box) { return clear_box(*tree_, box); }
+
+Aabb clear_box(octomap::OcTree& tree, const Aabb& box) {
   if (box.empty()) return box;
   // Leaves may be pruned (larger than one voxel); write at voxel level so only `box` changes.
-  const double res = tree_->getResolution();
+  const double res = tree.getResolution();
+  const float free_value = tree.getClampingThresMinLog();
   for (double x = box.min.x + 0.5 * res; x < box.max.x; x += res)
     for (double y = box.min.y + 0.5 * res; y < box.max.y; y += res)
-      for (double z = box.min.z + 0.5 * res; z < box.max.z; z += res) {
-        octomap::OcTreeNode* n = tree_->search(x, y, z);
-        if (n) tree_->setNodeValue(octomap::point3d(x, y, z), tree_->getClampingThresMinLog());
-      }
+      for (double z = box.min.z + 0.5 * res; z < box.max.z; z += res)
+        if (tree.search(x, y, z)) tree.setNodeValue(octomap::point3d(x, y, z), free_value);
   return box;
 }
 

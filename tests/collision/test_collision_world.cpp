@@ -263,11 +263,10 @@ TEST(CollisionWorld, QueriesOnSnapshotsDuringMapUpdates) {
   for (int i = 0; i < updates; ++i) {
     const bool to_b = i % 2 == 0;
     shared.update([&](octomap::OcTree& t) {
-      maps::OccupancyMap view(std::shared_ptr<octomap::OcTree>(&t, [](octomap::OcTree*) {}));
       const maps::Aabb gone = to_b ? maps::Aabb{{0, 0, 0}, {0.4, 0.4, 0.4}} : maps::Aabb{{1.0, 0, 0}, {1.4, 0.4, 0.4}};
-      view.clear(gone);
+      maps::clear_box(t, gone);
       maps::Aabb changed = gone;
-      changed.extend(view.insert(to_b ? block_b : block_a, maps::Voxelization::kCentreInside));
+      changed.extend(maps::insert_primitive(t, to_b ? block_b : block_a, maps::Voxelization::kCentreInside));
       return changed;
     });
   }

@@ -52,7 +52,8 @@ class AllowedCollisionMatrix {
 /// body's padded bounding box) found candidates.
 enum class MapTraversal {
   /// Each candidate leaf cube is culled by the body's bounding shape, then tested with FCL's
-  /// shape-vs-box narrow phase. Default: about 7x faster than kFclOcTree on the benchmark maps.
+  /// shape-vs-box narrow phase. Default: as fast as kFclOcTree when the robot is clear of the
+  /// map, about 2.4x faster in clutter (bench_collision, docs/world-model.md).
   kLeafCubes,
   /// FCL's fcl::OcTree traversal (collide(shape, octree)); kept for comparison.
   kFclOcTree,

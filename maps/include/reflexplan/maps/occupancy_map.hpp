@@ -86,6 +86,8 @@ class OccupancyMap {
 std::size_t count_occupied_leaves(const octomap::OcTree& tree);
 /// Bounding box of occupied leaves of any tree.
 Aabb occupied_bounds(const octomap::OcTree& tree);
+/// Marks every known voxel of `tree` inside `box` free; returns `box` (for SharedMap edits).
+Aabb clear_box(octomap::OcTree& tree, const Aabb& box);
 /// Writes the voxels of `primitive` into `tree` as occupied; returns the touched box.
 Aabb insert_primitive(octomap::OcTree& tree, const Primitive& primitive, Voxelization mode);
 
