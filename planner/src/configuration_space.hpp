@@ -61,7 +61,7 @@ class CertifiedMotionValidator : public ompl::base::MotionValidator {
   void endpoints(const ompl::base::State* s1, const ompl::base::State* s2) const;
   const ConfigurationSpace& cs_;
   collision::CollisionWorld& world_;
-  mutable std::vector<double> a_, b_;
+  mutable std::vector<double> a_, b_, q_;
 };
 
 /// Wraps an angle to [-pi, pi).

@@ -1,6 +1,7 @@
 #include "reflexplan/planner/planner.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <mutex>
@@ -10,6 +11,7 @@
 #include <ompl/base/ProblemDefinition.h>
 #include <ompl/base/ScopedState.h>
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
+#include <ompl/base/samplers/informed/RejectionInfSampler.h>
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/geometric/PathSimplifier.h>
 #include <ompl/geometric/planners/est/BiEST.h>
@@ -51,6 +53,17 @@ class LogLevelGuard {
 
  private:
   ompl::msg::LogLevel saved_;
+};
+
+// Path length, with rejection-based informed sampling: OMPL's direct informed sampler supports only
+// pure R^n, SE(2) and SE(3) spaces, not R^n x SO(2)^k.
+class PathLengthObjective : public ob::PathLengthOptimizationObjective {
+ public:
+  using ob::PathLengthOptimizationObjective::PathLengthOptimizationObjective;
+  ob::InformedSamplerPtr allocInformedStateSampler(const ob::ProblemDefinitionPtr& pdef,
+                                                   unsigned int max_calls) const override {
+    return std::make_shared<ob::RejectionInfSampler>(pdef, max_calls);
+  }
 };
 
 ob::PlannerPtr make_planner(const std::string& name, const ob::SpaceInformationPtr& si, double range) {
@@ -226,17 +239,30 @@ PlanOutcome Planner::plan_path(std::span<const double> from, std::span<const dou
   cs.to_state(from_q, s.get());
   cs.to_state(goal_q, g.get());
   pdef->setStartAndGoalStates(s, g);
-  if (options.optimize_path_length) pdef->setOptimizationObjective(std::make_shared<ob::PathLengthOptimizationObjective>(si));
+  // The informed planners need an objective whose informed sampler works on R^n x SO(2)^k.
+  if (options.optimize_path_length || options.planner == "InformedRRTstar" || options.planner == "BITstar")
+    pdef->setOptimizationObjective(std::make_shared<PathLengthObjective>(si));
 
   ob::PlannerPtr planner = make_planner(options.planner, si, options.range);
   planner->setProblemDefinition(pdef);
   planner->setup();
+  // Optimizing planners (RRTstar, InformedRRTstar, BITstar) publish their solutions to the problem
+  // definition only at the end of solve(); their intermediate-solution callback tells us earlier.
+  auto found = std::make_shared<std::atomic<bool>>(false);
+  pdef->setIntermediateSolutionCallback(
+      [found](const ob::Planner*, const std::vector<const ob::State*>&, const ob::Cost&) { *found = true; });
   ob::PlannerTerminationCondition ptc =
       options.stop_at_first_solution
-          ? ob::plannerOrTerminationCondition(ob::timedPlannerTerminationCondition(options.time_budget),
-                                              ob::exactSolnPlannerTerminationCondition(pdef))
+          ? ob::plannerOrTerminationCondition(
+                ob::timedPlannerTerminationCondition(options.time_budget),
+                ob::PlannerTerminationCondition([found, pdef] { return found->load() || pdef->hasExactSolution(); }))
           : ob::timedPlannerTerminationCondition(options.time_budget);
-  const ob::PlannerStatus status = planner->solve(ptc);
+  ob::PlannerStatus status;
+  try {
+    status = planner->solve(ptc);
+  } catch (const std::exception& e) {
+    return fail(PlanError::invalid_input, options.planner + " failed in OMPL: " + e.what());
+  }
   out.plan.planning_time = seconds_since(t0);
   if (status != ob::PlannerStatus::EXACT_SOLUTION || !pdef->hasExactSolution()) {
     std::ostringstream m;

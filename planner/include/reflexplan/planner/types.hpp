@@ -82,7 +82,8 @@ struct PlannerOptions {
   /// planner stops at its first solution and is single-threaded (all listed planners except PRM,
   /// which grows its roadmap in a second thread).
   std::uint32_t seed = 1;
-  /// Sets OMPL's path-length optimization objective (RRTstar, InformedRRTstar, BITstar use it).
+  /// Sets OMPL's path-length optimization objective (always set for InformedRRTstar and BITstar,
+  /// which need one; the optimizing planners use it, the others ignore it).
   bool optimize_path_length = false;
   /// Stop as soon as an exact solution exists (repeatable). false: anytime planners refine for the
   /// whole budget (better paths, not repeatable).
