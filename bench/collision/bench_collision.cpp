@@ -2,9 +2,9 @@
 // the 6-DOF arm against 0.02 m OctoMaps holding about 1e4, 1e5 and 1e6 occupied voxels.
 //
 // Map distribution ("shell"): occupied voxels drawn uniformly at random in the box
-// [-2, 2] x [-2, 2] x [0, 2] m outside a ball of radius 1.0 m around the shoulder, i.e. the whole
-// reachable workspace is free but the clutter starts 7 cm beyond the fully stretched tool. Every
-// check therefore runs to completion (no early exit) with obstacles near the links.
+// [-2, 2] x [-2, 2] x [0, 2] m outside a ball of radius 1.0 m around the shoulder, i.e. nearly
+// all of the reachable workspace is free (the wrist centre reaches 0.84 m, only the stretched tool
+// tip reaches 1.03 m). Most checks run to completion (no early exit) with obstacles near links.
 // Distribution ("cluttered"): the same density also inside the ball (except the robot's base), so many configurations
 // collide and checks may stop at the first contact.
 // Configurations: 4096 uniform samples within the joint limits (seed 7), cycled.
