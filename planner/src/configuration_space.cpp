@@ -129,6 +129,33 @@ bool WorldValidityChecker::isValid(const ob::State* state) const {
   return world_.is_valid(q_);
 }
 
+bool segment_free(collision::CollisionWorld& world, std::span<const double> a, std::span<const double> b,
+                  std::vector<double>& q) {
+  // The samples of CollisionWorld::check_segment (same count, same configurations, so the same
+  // certificate), visited coarse to fine so that colliding motions are rejected early.
+  const auto& o = world.options();
+  const double step = o.self_padding > 0.0 ? std::min(o.padding, o.self_padding) : o.padding;
+  const double d = world.model().max_displacement(a, b);
+  if (!std::isfinite(d)) return false;
+  const std::size_t intervals = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(d / step)));
+  std::size_t top = 1;
+  while (top * 2 <= intervals) top *= 2;
+  q.resize(a.size());
+  auto sample_free = [&](std::size_t i) {
+    const double s = static_cast<double>(i) / static_cast<double>(intervals);
+    for (std::size_t j = 0; j < a.size(); ++j) q[j] = a[j] + s * (b[j] - a[j]);
+    return !world.check(q).collision();
+  };
+  if (!sample_free(intervals) || !sample_free(0)) return false;
+  for (std::size_t stride = top; stride >= 1; stride /= 2) {
+    for (std::size_t i = stride; i < intervals; i += stride) {
+      if (stride != top && i % (2 * stride) == 0) continue;  // visited at a coarser level
+      if (!sample_free(i)) return false;
+    }
+  }
+  return true;
+}
+
 CertifiedMotionValidator::CertifiedMotionValidator(const ob::SpaceInformationPtr& si, const ConfigurationSpace& cs,
                                                    collision::CollisionWorld& world)
     : ob::MotionValidator(si), cs_(cs), world_(world), a_(cs.dofs()), b_(cs.dofs()), q_(cs.dofs()) {}
@@ -146,30 +173,7 @@ bool CertifiedMotionValidator::checkMotion(const ob::State* s1, const ob::State*
     ++invalid_;
     return false;
   }
-  // The samples of CollisionWorld::check_segment (same count, same configurations, so the same
-  // certificate), visited coarse to fine so that colliding motions are rejected early.
-  const double step = world_.options().self_padding > 0.0
-                          ? std::min(world_.options().padding, world_.options().self_padding)
-                          : world_.options().padding;
-  const double d = world_.model().max_displacement(a_, b_);
-  const std::size_t intervals = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(d / step)));
-  std::size_t top = 1;
-  while (top * 2 <= intervals) top *= 2;
-  auto sample_free = [&](std::size_t i) {
-    const double s = static_cast<double>(i) / static_cast<double>(intervals);
-    for (std::size_t j = 0; j < a_.size(); ++j) q_[j] = a_[j] + s * (b_[j] - a_[j]);
-    return !world_.check(q_).collision();
-  };
-  bool ok = sample_free(intervals) && sample_free(0);
-  for (std::size_t stride = top; ok && stride >= 1; stride /= 2) {
-    for (std::size_t i = stride; i < intervals; i += stride) {
-      if (stride != top && i % (2 * stride) == 0) continue;  // visited at a coarser level
-      if (!sample_free(i)) {
-        ok = false;
-        break;
-      }
-    }
-  }
+  const bool ok = segment_free(world_, a_, b_, q_);
   ok ? ++valid_ : ++invalid_;
   return ok;
 }

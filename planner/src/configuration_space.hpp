@@ -64,6 +64,11 @@ class CertifiedMotionValidator : public ompl::base::MotionValidator {
   mutable std::vector<double> a_, b_, q_;
 };
 
+/// The certified straight-segment check of CollisionWorld::check_segment (the same samples),
+/// visited coarse to fine; `q` is scratch space. True when free.
+bool segment_free(collision::CollisionWorld& world, std::span<const double> a, std::span<const double> b,
+                  std::vector<double>& q);
+
 /// Wraps an angle to [-pi, pi).
 double wrap_angle(double x);
 

@@ -317,6 +317,32 @@ PlanOutcome Planner::plan_path(std::span<const double> from, std::span<const dou
       raw.back()[j] = raw.back()[j] + detail::wrap_angle(goal[j] - raw.back()[j]);
     }
   }
+  // Straighten: pull each interior vertex toward the midpoint of its neighbours while both edges
+  // stay free, then drop vertices whose neighbours see each other. Removes detours, overshoots past
+  // the goal and motion of DOFs that did not need to move; deterministic.
+  if (options.simplify && raw.size() > 2) {
+    std::vector<double> scratch, cand(n);
+    for (int round = 0; round < 6; ++round) {
+      for (std::size_t k = 1; k + 1 < raw.size(); ++k) {
+        for (double alpha : {1.0, 0.5, 0.25}) {
+          for (std::size_t j = 0; j < n; ++j)
+            cand[j] = raw[k][j] + alpha * (0.5 * (raw[k - 1][j] + raw[k + 1][j]) - raw[k][j]);
+          if (!world_.within_limits(cand) || !limit_violation(model, cand, options.bounds, "").empty()) continue;
+          if (detail::segment_free(world_, raw[k - 1], cand, scratch) && detail::segment_free(world_, cand, raw[k + 1], scratch)) {
+            raw[k] = cand;
+            break;
+          }
+        }
+      }
+      for (std::size_t k = 1; k + 1 < raw.size();) {
+        if (detail::segment_free(world_, raw[k - 1], raw[k + 1], scratch))
+          raw.erase(raw.begin() + static_cast<std::ptrdiff_t>(k));
+        else
+          ++k;
+      }
+    }
+    out.plan.simplification_time = seconds_since(t1);
+  }
   // Every edge must be certified free: the zero-velocity fallback relies on it.
   for (std::size_t k = 1; k < raw.size(); ++k) {
     const collision::SweepReport r = world_.check_segment(raw[k - 1], raw[k]);

@@ -61,7 +61,7 @@ std::vector<std::vector<double>> nominal_velocities(const std::vector<std::vecto
     }
     if (!std::isfinite(v_line)) continue;
     // Speed reachable from rest over half the shorter edge (bisection on the monotone distance).
-    const double half = 0.5 * std::min(lin, lout);
+    const double half = std::min(lin, lout);
     double lo = 0.0, hi = v_line;
     if (distance_to_speed(hi, a_line, j_line) > half) {
       for (int it = 0; it < 60; ++it) {
@@ -71,7 +71,7 @@ std::vector<std::vector<double>> nominal_velocities(const std::vector<std::vecto
     } else {
       lo = hi;
     }
-    const double turn = 0.5 * (1.0 + cosine);
+    const double turn = std::sqrt(0.5 * (1.0 + cosine));
     const double speed = scale * turn * lo;
     for (std::size_t j = 0; j < dofs; ++j) out[i][j] = speed * b[j];
   }

@@ -1,0 +1,95 @@
+// Planner benchmarks on the shipped scenes (tests/planner/scenes.hpp):
+//  - BM_Plan/<scene>: the whole Planner::plan (RRTConnect, seeds 1..N cycling), with counters for
+//    the median planning time (OMPL solve), simplification and parameterization.
+//  - BM_VelocityVsStopAndGo/<scene>: on the same OMPL path per seed, the executed OTG duration with
+//    milestone velocity vectors divided by the stop-and-go duration (zero velocity at every
+//    milestone, phase synchronized). Counter "ratio" = mean over seeds, "ratio_worst" = largest.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <numeric>
+#include <vector>
+
+#include "reflexplan/planner/planner.hpp"
+#include "scenes.hpp"
+
+namespace {
+
+using namespace reflexplan;
+
+test::Scene make(int which) {
+  switch (which) {
+    case 0: return test::arm_over_table();
+    case 1: return test::base_through_room();
+    case 2: return test::drone_in_geb079();
+    default: return test::mobile_manipulator_reach();
+  }
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+void BM_Plan(benchmark::State& state) {
+  test::Scene s = make(static_cast<int>(state.range(0)));
+  planner::Planner p(*s.world);
+  std::vector<double> plan_t, simp_t, par_t;
+  std::uint32_t seed = 1;
+  std::size_t failures = 0;
+  for (auto _ : state) {
+    planner::PlannerOptions o;
+    o.seed = seed++;
+    o.bounds = s.bounds;
+    o.time_budget = 10.0;
+    const auto out = p.plan({s.start, {}, {}}, s.goal, o);
+    if (!out.ok()) {
+      ++failures;
+      continue;
+    }
+    plan_t.push_back(out.plan.planning_time);
+    simp_t.push_back(out.plan.simplification_time);
+    par_t.push_back(out.plan.parameterization_time);
+  }
+  state.SetLabel(s.name);
+  state.counters["planning_ms_median"] = 1e3 * median(plan_t);
+  state.counters["planning_ms_worst"] = plan_t.empty() ? 0.0 : 1e3 * *std::max_element(plan_t.begin(), plan_t.end());
+  state.counters["simplify_ms_median"] = 1e3 * median(simp_t);
+  state.counters["parameterize_ms_median"] = 1e3 * median(par_t);
+  state.counters["failures"] = static_cast<double>(failures);
+}
+
+void BM_VelocityVsStopAndGo(benchmark::State& state) {
+  test::Scene s = make(static_cast<int>(state.range(0)));
+  planner::Planner p(*s.world);
+  const planner::Limits limits = planner::limits_from(s.model->limits());
+  planner::VelocityOptions stop;
+  stop.enabled = false;
+  std::vector<double> ratios;
+  std::uint32_t seed = 1;
+  for (auto _ : state) {
+    planner::PlannerOptions o;
+    o.seed = seed++;
+    o.bounds = s.bounds;
+    o.time_budget = 10.0;
+    std::vector<std::vector<double>> path;
+    if (!p.plan_path(s.start, s.goal, o, path).ok()) continue;
+    const auto with = planner::parameterize(*s.world, {s.start, {}, {}}, path, limits);
+    const auto without = planner::parameterize(*s.world, {s.start, {}, {}}, path, limits, stop);
+    if (!with.ok() || !without.ok()) continue;
+    const double a = std::accumulate(with.leg_durations.begin(), with.leg_durations.end(), 0.0);
+    const double b = std::accumulate(without.leg_durations.begin(), without.leg_durations.end(), 0.0);
+    ratios.push_back(a / b);
+  }
+  state.SetLabel(s.name);
+  state.counters["ratio"] = ratios.empty() ? 0.0 : std::accumulate(ratios.begin(), ratios.end(), 0.0) / ratios.size();
+  state.counters["ratio_worst"] = ratios.empty() ? 0.0 : *std::max_element(ratios.begin(), ratios.end());
+  state.counters["paths"] = static_cast<double>(ratios.size());
+}
+
+}  // namespace
+
+BENCHMARK(BM_Plan)->DenseRange(0, 3)->Iterations(20)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_VelocityVsStopAndGo)->DenseRange(0, 3)->Iterations(20)->Unit(benchmark::kMillisecond);
+BENCHMARK_MAIN();
