@@ -25,6 +25,30 @@ bool Profile::push(double duration, double jerk, const State& exact_end) {
   return true;
 }
 
+void Profile::snap_end(const State& exact) {
+  if (count == 0) return;
+  ends[count - 1] = exact;
+  Segment& last = segments[count - 1];
+  if (exact.acceleration != 0.0 || last.jerk == 0.0) return;
+  double a = start.acceleration;
+  for (std::size_t k = 0; k + 1 < count; ++k) a = a + segments[k].jerk * segments[k].duration;
+  double best = last.duration;
+  double best_residual = std::abs(a + last.jerk * last.duration);
+  double up = last.duration, down = last.duration;
+  for (int i = 0; i < 8 && best_residual != 0.0; ++i) {
+    up = std::nextafter(up, INFINITY);
+    down = std::nextafter(down, 0.0);
+    for (double t : {up, down}) {
+      const double r = std::abs(a + last.jerk * t);
+      if (r < best_residual) {
+        best_residual = r;
+        best = t;
+      }
+    }
+  }
+  last.duration = best;
+}
+
 State Profile::at_time(double t, double* jerk) const {
   double elapsed = 0.0;
   for (std::size_t k = 0; k < count; ++k) {

@@ -68,10 +68,11 @@ struct Profile {
   bool push(double duration, double jerk);
   /// Appends a segment with a given exact end state.
   bool push(double duration, double jerk, const State& exact_end);
-  /// Replaces the end state of the last segment by the exact state it is meant to reach.
-  void snap_end(const State& exact) {
-    if (count > 0) ends[count - 1] = exact;
-  }
+  /// Replaces the end state of the last segment by the exact state it is meant to reach. When that
+  /// state has zero acceleration, the last duration is also nudged by a few units in the last place
+  /// so that summing `acceleration += jerk * duration` over the segments gives exactly zero: then
+  /// whoever integrates the segments alone sees no spurious acceleration over a long cruise.
+  void snap_end(const State& exact);
   /// State at time t (s from the start); beyond the end, the motion continues with zero jerk.
   State at_time(double t, double* jerk = nullptr) const;
   /// The state at the end of the last segment.
