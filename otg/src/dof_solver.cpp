@@ -923,7 +923,7 @@ bool reduced_acceleration(const Profile& prefix, double pf, double vf, const Dof
   double lo = 1e-4, hi = 1.0;
   const double t_lo = duration_at(lo, p_lo), t_hi = duration_at(hi, p_hi);
   if (!(t_lo >= T) || !(t_hi <= T)) return false;
-  for (int it = 0; it < 100 && hi - lo > 1e-16; ++it) {
+  for (int it = 0; it < 56 && hi - lo > 1e-16; ++it) {
     const double mid = 0.5 * (lo + hi);
     Profile p;
     const double t = duration_at(mid, p);
@@ -968,7 +968,7 @@ bool arrive_then_cruise(const State& start, double pf, double vf, const DofLimit
   if (vf != 0.0) {
     double f_hi = excess(hi, nullptr);
     if (std::isnan(f_hi)) return false;
-    for (int it = 0; it < 100 && hi - lo > 1e-15 * std::max(1.0, T); ++it) {
+    for (int it = 0; it < 64 && hi - lo > 1e-15 * std::max(1.0, T); ++it) {
       const double mid = 0.5 * (lo + hi);
       const double f = excess(mid, nullptr);
       if (std::isnan(f)) return false;
