@@ -8,7 +8,10 @@
 // Distribution ("cluttered"): the same density also inside the ball (except the robot's base), so many configurations
 // collide and checks may stop at the first contact.
 // Configurations: 4096 uniform samples within the joint limits (seed 7), cycled.
+#include <array>
+#include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <random>
 
 #include <benchmark/benchmark.h>
@@ -159,6 +162,56 @@ BENCHMARK(BM_CollisionCheck_Arm_Shell)->Arg(10000)->Arg(100000)->Arg(1000000)->U
 BENCHMARK(BM_CollisionCheck_Arm_Cluttered)->Arg(10000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Clearance_Arm_Shell)->Arg(10000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_CollisionCheck_MeshArm_Shell)->Arg(100000)->Unit(benchmark::kMicrosecond);
+
+// A link whose collision mesh is a 100,352-triangle sphere (r = 0.2 m), on a prismatic x joint,
+// moved through the 1e5-voxel shell map; 0.01 m padding (mesh padding = distance per voxel).
+void BM_CollisionCheck_100kTriangleMesh(benchmark::State& state) {
+  static std::shared_ptr<const RobotModel> model = [] {
+    const auto dir = std::filesystem::temp_directory_path() / "reflexplan_bench_mesh";
+    std::filesystem::create_directories(dir);
+    std::ofstream out(dir / "ball.stl", std::ios::binary);
+    const int n = 224;
+    const std::uint32_t count = 2u * n * n;
+    char header[80] = {};
+    out.write(header, 80);
+    out.write(reinterpret_cast<const char*>(&count), 4);
+    const auto v = [&](int i, int j) {
+      const double th = M_PI * i / n, ph = 2 * M_PI * j / n;
+      return std::array<float, 3>{float(0.2 * std::sin(th) * std::cos(ph)), float(0.2 * std::sin(th) * std::sin(ph)), float(0.2 * std::cos(th))};
+    };
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) {
+        const auto a = v(i, j), b = v(i + 1, j), c = v(i + 1, j + 1), d = v(i, j + 1);
+        for (const auto& tri : {std::array{a, b, c}, std::array{a, c, d}}) {
+          const float normal[3] = {0, 0, 0};
+          out.write(reinterpret_cast<const char*>(normal), 12);
+          for (const auto& p : tri) out.write(reinterpret_cast<const char*>(p.data()), 12);
+          out.write("\0\0", 2);
+        }
+      }
+    out.close();
+    std::ofstream(dir / "big.urdf") << R"(<robot name="big"><link name="world"/>
+      <link name="body"><collision><geometry><mesh filename="ball.stl"/></geometry></collision></link>
+      <joint name="x" type="prismatic"><parent link="world"/><child link="body"/><origin xyz="0 0 0.5"/>
+      <axis xyz="1 0 0"/><limit lower="-2" upper="2" velocity="1" effort="1"/></joint></robot>)";
+    return std::make_shared<const RobotModel>(RobotModel::from_urdf_file(dir / "big.urdf"));
+  }();
+  CollisionWorldOptions options;
+  options.padding = 0.01;
+  CollisionWorld world(model, options);
+  world.set_map(clutter_map(100000, false));
+  std::vector<double> q(1);
+  std::size_t i = 0, hits = 0;
+  {
+    reflexplan::bench::Latency lat(state);
+    for (auto _ : state) {
+      q[0] = -1.9 + 3.8 * static_cast<double>(i++ % 1000) / 1000.0;  // sweeps through free space and clutter
+      lat.time([&] { hits += world.check(q).collision(); });
+    }
+  }
+  state.counters["colliding_share"] = static_cast<double>(hits) / static_cast<double>(std::max<std::size_t>(i, 1));
+}
+BENCHMARK(BM_CollisionCheck_100kTriangleMesh)->Unit(benchmark::kMicrosecond);
 
 void BM_SelfCollision_Arm(benchmark::State& state) {
   CollisionWorld world(arm());

@@ -339,35 +339,38 @@ void CollisionWorld::update_poses(std::span<const double> q) {
   }
 }
 
-CollisionReport CollisionWorld::check(std::span<const double> q) {
-  CollisionReport r = check_environment(q);
-  if (r.collision()) return r;
-  // poses are current: run the self pairs directly
-  for (const auto& [i, k] : impl_->self_pairs) {
-    const Body& a = impl_->bodies[static_cast<std::size_t>(i)];
-    const Body& b = impl_->bodies[static_cast<std::size_t>(k)];
-    if (!a.self->getAABB().overlap(b.self->getAABB()) && !(a.is_mesh || b.is_mesh)) continue;
-    bool hit;
-    if ((a.is_mesh || b.is_mesh) && options_.self_padding > 0.0)
-      hit = distance(*a.raw, *b.raw).distance < 2.0 * options_.self_padding;
-    else
-      hit = collide(*a.self, *b.self);
-    if (hit) return {ContactKind::kSelf, a.link, b.link, -1};
+namespace {
+
+// Self-collision test of two bodies with the world's self padding.
+bool self_pair_hit(const Body& a, const Body& b, double self_padding) {
+  if ((a.is_mesh || b.is_mesh) && self_padding > 0.0) {
+    fcl::AABBd box = a.raw->getAABB();
+    box.min_ -= Eigen::Vector3d::Constant(2.0 * self_padding);
+    box.max_ += Eigen::Vector3d::Constant(2.0 * self_padding);
+    if (!box.overlap(b.raw->getAABB())) return false;
+    return collide(*a.raw, *b.raw) || distance(*a.raw, *b.raw).distance < 2.0 * self_padding;
   }
-  return {};
+  return a.self->getAABB().overlap(b.self->getAABB()) && collide(*a.self, *b.self);
+}
+
+}  // namespace
+
+CollisionReport CollisionWorld::check(std::span<const double> q) {
+  CollisionReport r = check_environment(q);  // updates the poses
+  if (r.collision()) return r;
+  return self_collision_at_current_poses();
 }
 
 CollisionReport CollisionWorld::check_self(std::span<const double> q) {
   update_poses(q);
+  return self_collision_at_current_poses();
+}
+
+CollisionReport CollisionWorld::self_collision_at_current_poses() const {
   for (const auto& [i, k] : impl_->self_pairs) {
     const Body& a = impl_->bodies[static_cast<std::size_t>(i)];
     const Body& b = impl_->bodies[static_cast<std::size_t>(k)];
-    bool hit;
-    if ((a.is_mesh || b.is_mesh) && options_.self_padding > 0.0)
-      hit = distance(*a.raw, *b.raw).distance < 2.0 * options_.self_padding;
-    else
-      hit = a.self->getAABB().overlap(b.self->getAABB()) && collide(*a.self, *b.self);
-    if (hit) return {ContactKind::kSelf, a.link, b.link, -1};
+    if (self_pair_hit(a, b, options_.self_padding)) return {ContactKind::kSelf, a.link, b.link, -1};
   }
   return {};
 }
@@ -386,10 +389,26 @@ CollisionReport CollisionWorld::check_environment(std::span<const double> q) {
       bool hit = false;
       if (b.is_mesh) {
         // Narrow phase per voxel: mesh vs voxel cube, "distance < padding".
-        hit = for_occupied_leaves(*impl_->tree, box.min_, box.max_, [&](const Eigen::Vector3d& c, double size) {
-          const Object& v = impl_->place_voxel(c, size);
-          return pad > 0.0 ? distance(*b.raw, v).distance < pad : collide(*b.raw, v);
+        // Candidates culled by the mesh's bounding box; cheap BVH collisions first (early exit),
+        // distances only when nothing touches.
+        impl_->candidates.clear();
+        for_occupied_leaves(*impl_->tree, box.min_, box.max_, [&](const Eigen::Vector3d& c, double size) {
+          const double lb = b.distance_lower_bound(c, size);
+          if (lb < pad || (pad == 0.0 && lb <= 0.0))
+            impl_->candidates.push_back({lb, Eigen::Vector4d(c.x(), c.y(), c.z(), size)});
+          return false;
         });
+        for (const auto& cand : impl_->candidates)
+          if (collide(*b.raw, impl_->place_voxel(cand.second.head<3>(), cand.second[3]))) {
+            hit = true;
+            break;
+          }
+        if (!hit && pad > 0.0)
+          for (const auto& cand : impl_->candidates)
+            if (distance(*b.raw, impl_->place_voxel(cand.second.head<3>(), cand.second[3])).distance < pad) {
+              hit = true;
+              break;
+            }
       } else if (options_.map_traversal == MapTraversal::kFclOcTree) {
         if (for_occupied_leaves(*impl_->tree, box.min_, box.max_, [](const Eigen::Vector3d&, double) { return true; }))
           hit = collide(*b.env, *impl_->map_object);  // FCL's own octree traversal (OBB culling)

@@ -159,6 +159,7 @@ class CollisionWorld {
  private:
   struct Impl;
   void update_poses(std::span<const double> q);
+  CollisionReport self_collision_at_current_poses() const;
   std::shared_ptr<const RobotModel> model_;
   CollisionWorldOptions options_;
   std::shared_ptr<const AllowedCollisionMatrix> acm_;
