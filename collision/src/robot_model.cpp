@@ -34,6 +34,7 @@ void RobotModel::set_limits(std::vector<JointLimits> limits) {
                                   "jerk > 0");
   }
   limits_ = std::move(limits);
+  compute_motion_bounds();  // prismatic travel enters the bounds
 }
 
 void RobotModel::apply_limits_file(const std::filesystem::path& path) {

@@ -63,7 +63,7 @@ struct CollisionWorldOptions {
   MapTraversal map_traversal = MapTraversal::kLeafCubes;
   double padding = 0.01;       ///< environment safety padding (m, >= 0)
   double self_padding = 0.0;   ///< padding between robot links (m, >= 0)
-  /// Random configurations sampled to find link pairs that always or never collide (m).
+  /// Random configurations sampled to find link pairs that always or never collide.
   std::size_t acm_samples = 3000;
   std::uint64_t acm_seed = 1;
   /// Exclude pairs that collided in none of the samples (MoveIt's "never in collision").

@@ -145,7 +145,8 @@ class RobotModel {
   std::optional<std::size_t> dof_index(const std::string& joint_name) const;
   /// Per-dof limits, in q order.
   const std::vector<JointLimits>& limits() const { return limits_; }
-  /// Replaces the limits (sizes must match dof(); values validated). Throws std::invalid_argument.
+  /// Replaces the limits (sizes must match dof(); values validated) and recomputes the motion
+  /// bounds. Throws std::invalid_argument.
   void set_limits(std::vector<JointLimits> limits);
   /// Reads an acceleration/jerk/velocity sidecar (YAML) and applies it.
   void apply_limits_file(const std::filesystem::path& path);
