@@ -165,6 +165,22 @@ std::string check_trajectory(const otg::Input& in, const otg::Trajectory& traj, 
   std::vector<std::vector<Point>> points(n);
   std::vector<LD> totals(n, 0);
 
+  // Phase synchronization moves along one line with the tightest of the DOFs' jerk limits scaled
+  // to the line, so a DOF brakes an out-of-limit state with that jerk, not its own: the Variant B
+  // rules below use the effective jerk.
+  std::vector<double> brake_jerk(in.max_jerk);
+  std::vector<double> line;
+  const bool phase_line = in.synchronization == otg::Synchronization::phase && inputs_collinear(in, &line, 1e-13);
+  if (phase_line) {
+    double line_jerk = INFINITY;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (in.enabled[i] && line[i] != 0) line_jerk = std::min(line_jerk, in.max_jerk[i] / std::abs(line[i]));
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      if (in.enabled[i] && line[i] != 0) brake_jerk[i] = std::min(in.max_jerk[i], line_jerk * std::abs(line[i]));
+    }
+  }
+
   for (std::size_t i = 0; i < n; ++i) {
     const otg::Profile& prof = traj.profiles[i];
     const DofLimits l{in.max_velocity[i], in.min_velocity_of(i), in.max_acceleration[i], in.min_acceleration_of(i),
@@ -237,8 +253,9 @@ std::string check_trajectory(const otg::Input& in, const otg::Trajectory& traj, 
     const double vtol_hi = o.limit_tolerance * scale(l.vmax), vtol_lo = o.limit_tolerance * scale(l.vmin);
     const double atol_hi = o.limit_tolerance * scale(l.amax), atol_lo = o.limit_tolerance * scale(l.amin);
     const LD a0 = prof.start.acceleration, v0 = prof.start.velocity;
-    const LD v_peak_hi = std::max<LD>(l.vmax, v0 + (a0 > 0 ? a0 * a0 / (2 * LD(l.jmax)) : 0)) + vtol_hi;
-    const LD v_peak_lo = std::min<LD>(l.vmin, v0 - (a0 < 0 ? a0 * a0 / (2 * LD(l.jmax)) : 0)) - vtol_lo;
+    const LD jb = brake_jerk[i];
+    const LD v_peak_hi = std::max<LD>(l.vmax, v0 + (a0 > 0 ? a0 * a0 / (2 * jb) : 0)) + vtol_hi;
+    const LD v_peak_lo = std::min<LD>(l.vmin, v0 - (a0 < 0 ? a0 * a0 / (2 * jb) : 0)) - vtol_lo;
     const LD a_peak_hi = std::max<LD>(l.amax, a0) + atol_hi, a_peak_lo = std::min<LD>(l.amin, a0) - atol_lo;
     bool safe = false;
     for (const Point& pt : pts) {
@@ -261,13 +278,13 @@ std::string check_trajectory(const otg::Input& in, const otg::Trajectory& traj, 
       if (pt.segment < prof.count) {
         const double j = prof.segments[pt.segment].jerk;
         const double jt = o.limit_tolerance * scale(l.jmax);
-        if ((q.a > l.amax + atol_hi && j > -l.jmax + jt) || (q.a < l.amin - atol_lo && j < l.jmax - jt)) {
+        if ((q.a > l.amax + atol_hi && j > -brake_jerk[i] + jt) || (q.a < l.amin - atol_lo && j < brake_jerk[i] - jt)) {
           return fmt("DOF %zu: acceleration %.17g outside its limits at t=%.17g returns with jerk %.17g, not at full jerk",
                      i, static_cast<double>(q.a), static_cast<double>(pt.t), j);
         }
       }
       if (!safe && v_in && a_in) {
-        const LD brake = q.a * std::abs(q.a) / (2 * LD(l.jmax));
+        const LD brake = q.a * std::abs(q.a) / (2 * jb);
         safe = q.v + brake <= l.vmax + vtol_hi && q.v + brake >= l.vmin - vtol_lo;
       }
     }
@@ -337,8 +354,8 @@ std::string check_trajectory(const otg::Input& in, const otg::Trajectory& traj, 
                           in.max_jerk[i]};
         const double a0 = in.current_acceleration[i], v0 = in.current_velocity[i];
         const bool start_safe = v0 <= l.vmax && v0 >= l.vmin && a0 <= l.amax && a0 >= l.amin &&
-                                v0 + a0 * std::abs(a0) / (2 * l.jmax) <= l.vmax &&
-                                v0 + a0 * std::abs(a0) / (2 * l.jmax) >= l.vmin;
+                                v0 + a0 * std::abs(a0) / (2 * brake_jerk[i]) <= l.vmax &&
+                                v0 + a0 * std::abs(a0) / (2 * brake_jerk[i]) >= l.vmin;
         if (start_safe && (v[i] > l.vmax + o.limit_tolerance * scale(l.vmax) ||
                            v[i] < l.vmin - o.limit_tolerance * scale(l.vmin) ||
                            a[i] > l.amax + o.limit_tolerance * scale(l.amax) ||
@@ -384,19 +401,19 @@ std::string check_trajectory(const otg::Input& in, const otg::Trajectory& traj, 
     LD lo = points[i][0].s.p, hi = lo;
     for (const Point& pt : points[i]) lo = std::min(lo, pt.s.p), hi = std::max(hi, pt.s.p);
     const otg::PositionExtrema e = traj.position_extrema(i);
-    const double tol = o.position_tolerance;
-    if (std::abs(e.max - static_cast<double>(hi)) > tol * scale(e.max) ||
-        std::abs(e.min - static_cast<double>(lo)) > tol * scale(e.min)) {
+    // Evaluation round-off grows with the magnitudes along the path: an absolute tolerance
+    // relative to the largest |p| of the DOF.
+    const double tol = o.position_tolerance * std::max(scale(static_cast<double>(lo)), scale(static_cast<double>(hi)));
+    if (std::abs(e.max - static_cast<double>(hi)) > tol || std::abs(e.min - static_cast<double>(lo)) > tol) {
       return fmt("position_extrema(%zu) = [%.17g, %.17g], the segments give [%.17g, %.17g]", i, e.min, e.max,
                  static_cast<double>(lo), static_cast<double>(hi));
     }
-    double pp, vv, aa, jj;
+    double jerk = 0;
     const otg::Profile& prof = traj.profiles[i];
-    const otg::State at_min = prof.at_time(e.t_min, &jj), at_max = prof.at_time(e.t_max, &jj);
-    pp = at_min.position, vv = at_max.position, aa = 0;
-    (void)aa;
-    if (std::abs(pp - e.min) > tol * scale(e.min) || std::abs(vv - e.max) > tol * scale(e.max) || e.t_min < 0 ||
-        e.t_max < 0 || e.t_min > static_cast<double>(totals[i]) + t_tol || e.t_max > static_cast<double>(totals[i]) + t_tol) {
+    const double p_at_min = prof.at_time(e.t_min, &jerk).position, p_at_max = prof.at_time(e.t_max, &jerk).position;
+    const double t_end = static_cast<double>(totals[i]) + t_tol;
+    if (std::abs(p_at_min - e.min) > tol || std::abs(p_at_max - e.max) > tol || e.t_min < 0 || e.t_max < 0 ||
+        e.t_min > t_end || e.t_max > t_end) {
       return fmt("position_extrema(%zu): the times %.17g / %.17g do not give the extrema", i, e.t_min, e.t_max);
     }
   }

@@ -131,7 +131,7 @@ void write_svg(std::ostream& out, const Samples& s, const PlotOptions& o) {
                            {"velocity", &s.velocity, &s.max_velocity, &s.min_velocity},
                            {"acceleration", &s.acceleration, &s.max_acceleration, &s.min_acceleration},
                            {"jerk", &s.jerk, &s.max_jerk, nullptr}};
-  const char* units[4] = {"m | rad", "/s", "/s\u00b2", "/s\u00b3"};
+  const char* units[4] = {"m | rad", "m/s | rad/s", "m/s\u00b2 | rad/s\u00b2", "m/s\u00b3 | rad/s\u00b3"};
 
   for (int k = 0; k < 4; ++k) {
     const Panel& P = panels[k];

@@ -29,8 +29,8 @@ bool close(double x, double y, double rel) { return std::abs(x - y) <= rel * std
 
 Family family_of(std::uint64_t i) { return i % 3 == 0 ? Family::ruckig : i % 3 == 1 ? Family::book : Family::edge; }
 
-// A cycle time giving a few hundred cycles for the motion.
-double cycle_for(double duration, double cycles) { return std::clamp(duration / cycles, 1e-3, 10.0); }
+// A cycle time giving at most `cycles` cycles for the motion (1 ms for short motions).
+double cycle_for(double duration, double cycles) { return std::max(duration / cycles, 1e-3); }
 
 // Continuity of consecutive generator states: |Δa| <= j Δt, |Δv| and |Δp| bounded accordingly.
 std::string continuity(const otg::Input& before, const otg::Output& after, const otg::Input& limits, double dt) {
@@ -63,6 +63,7 @@ TEST(OtgGenerator, FeedbackReproducesTrajectoryWithoutDrift) {
     otg::Trajectory first(in.dofs());
     std::string reason;
     if (otg::is_error(otg::calculate(in, first, &reason))) return scenarios::failure_line(in, reason);
+    if (!std::isfinite(first.duration)) return scenarios::failure_line(in, "duration not finite");
     const double dt = cycle_for(first.duration, 400);
     otg::Generator gen(in.dofs(), dt);
     otg::Output out(in.dofs());
@@ -113,6 +114,7 @@ TEST(OtgGenerator, RecalculationEveryCycleDoesNotDrift) {
     otg::Trajectory first(in.dofs()), fresh(in.dofs());
     std::string reason;
     if (otg::is_error(otg::calculate(in, first, &reason))) return scenarios::failure_line(in, reason);
+    if (!std::isfinite(first.duration)) return scenarios::failure_line(in, "duration not finite");
     const double dt = cycle_for(first.duration, 200);
     std::vector<double> p(in.dofs()), v(in.dofs()), a(in.dofs());
     for (long long k = 1; (k - 1) * dt < first.duration; ++k) {
@@ -149,7 +151,7 @@ std::string run_with_switch(const otg::Input& start, const otg::Input& next, dou
   bool switched = false;
   long long cycles_after = 0, expected_after = -1;
   double new_duration = 0;
-  for (long long k = 1; k < 100000; ++k) {
+  for (long long k = 1; k <= switch_cycle || cycles_after <= expected_after + 2; ++k) {
     if (k == switch_cycle) {
       otg::Input s = next;
       s.current_position = in.current_position;
@@ -187,7 +189,7 @@ std::string run_with_switch(const otg::Input& start, const otg::Input& next, dou
       // Finished before the switch: keep cycling at the target (a standstill or constant velocity).
     }
   }
-  return "did not finish";
+  return fmt("did not finish %.0f cycles after the switch (new duration %.17g)", cycles_after, new_duration);
 }
 
 TEST(OtgGenerator, TargetSwitchMidMotion) {
@@ -207,6 +209,7 @@ TEST(OtgGenerator, TargetSwitchMidMotion) {
     otg::Trajectory t(a.dofs());
     std::string reason;
     if (otg::is_error(otg::calculate(a, t, &reason))) return scenarios::failure_line(a, reason);
+    if (!std::isfinite(t.duration)) return scenarios::failure_line(a, "duration not finite");
     const double dt = cycle_for(t.duration, 300);
     const long long at = 1 + static_cast<long long>(r.uniform() * std::max(1.0, t.duration / dt));
     const std::string e = run_with_switch(a, b, dt, at);
@@ -232,6 +235,7 @@ TEST(OtgGenerator, LimitChangeMidMotion) {
     otg::Trajectory t(a.dofs());
     std::string reason;
     if (otg::is_error(otg::calculate(a, t, &reason))) return scenarios::failure_line(a, reason);
+    if (!std::isfinite(t.duration)) return scenarios::failure_line(a, "duration not finite");
     const double dt = cycle_for(t.duration, 300);
     const long long at = 1 + static_cast<long long>(r.uniform() * std::max(1.0, t.duration / dt));
     const std::string e = run_with_switch(a, b, dt, at);
