@@ -81,6 +81,18 @@ bool phase_synchronize(const Input& in, Trajectory& traj) {
     }
     return true;
   };
+  // A state that needs Variant B recovery is not phase-synchronized: the line's own recovery would
+  // keep some DOF outside its limits longer than its time-optimal recovery does.
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!in.enabled[i]) continue;
+    const DofLimits l = limits_of(in, i);
+    const double v = in.current_velocity[i], a = in.current_acceleration[i];
+    const double v_zero = v + a * std::abs(a) / (2.0 * l.jerk);
+    if (a > l.amax || a < l.amin ||
+        (!velocity_interface && (v > l.vmax || v < l.vmin || v_zero > l.vmax || v_zero < l.vmin))) {
+      return false;
+    }
+  }
   double s_dp = 0, s_v0 = 0, s_a0 = 0, s_vf = 0;
   if (!project(dp, s_dp) || !project(v0, s_v0) || !project(a0, s_a0) || !project(vf, s_vf)) return false;
 
@@ -116,12 +128,33 @@ bool phase_synchronize(const Input& in, Trajectory& traj) {
     if (ok && in.minimum_duration && *in.minimum_duration > line_profile.duration()) {
       double t = *in.minimum_duration;
       for (std::size_t k = 0; k < blocked.count; ++k) {
-        if (blocked.blocks(t)) t = blocked.intervals[k].end;
+        if (blocked.blocks(t) && t > blocked.intervals[k].begin && t < blocked.intervals[k].end) {
+          t = blocked.intervals[k].end;
+        }
       }
       ok = detail::fixed_time_position(s0, s_dp, s_vf, line, t, line_profile);
     }
   }
   if (!ok) return false;
+  // Each DOF must land on its own target to the usual accuracy; a line problem whose scale defeats
+  // double precision falls back to time synchronization.
+  {
+    const State e = line_profile.end();
+    double magnitude = 1.0;
+    for (std::size_t k = 0; k < line_profile.count; ++k) {
+      magnitude = std::max(magnitude, std::abs(line_profile.ends[k].position));
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!in.enabled[i] || velocity_interface) continue;
+      const double reached = in.current_position[i] + dir[i] * e.position;
+      const double scale = std::max({1.0, std::abs(in.target_position[i]), std::abs(dir[i]) * magnitude});
+      if (std::abs(reached - in.target_position[i]) > 1e-8 * scale) return false;
+      if (std::abs(dir[i] * e.velocity - in.target_velocity[i]) >
+          1e-8 * std::max(1.0, std::abs(in.target_velocity[i]))) {
+        return false;
+      }
+    }
+  }
   traj.duration = line_profile.duration();
   for (std::size_t i = 0; i < n; ++i) {
     Profile& p = traj.profiles[i];
@@ -182,7 +215,7 @@ Result calculate(const Input& in, Trajectory& traj, std::string* reason) {
     for (std::size_t i = 0; i < n; ++i) {
       const BlockedIntervals& b = traj.blocked_intervals[i];
       for (std::size_t k = 0; k < b.count; ++k) {
-        if (t_sync > b.intervals[k].begin && t_sync < b.intervals[k].end) {
+        if (b.blocks(t_sync) && t_sync > b.intervals[k].begin && t_sync < b.intervals[k].end) {
           t_sync = b.intervals[k].end;
           moved = true;
         }
@@ -205,7 +238,8 @@ Result calculate(const Input& in, Trajectory& traj, std::string* reason) {
       hold_acceleration(s, t_sync, traj.profiles[i]);
       continue;
     }
-    if (traj.min_durations[i] == t_sync) continue;
+    // A DOF whose own minimum is the synchronized duration to rounding keeps its time-optimal profile.
+    if (std::abs(traj.min_durations[i] - t_sync) <= 1e-12 * std::max(1.0, t_sync)) continue;
     const DofLimits l = limits_of(in, i);
     const bool ok =
         velocity_interface

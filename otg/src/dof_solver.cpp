@@ -560,7 +560,15 @@ bool tail_down_up(double v, double a, double vf, const DofLimits& l, double& t_d
   if (u < l.amin - limit_tolerance(l.amin)) return false;
   t_down = (a - u) / J;
   t_up = -u / J;
+  // On the boundary where the tail is a single +J arc, t_down is zero up to rounding.
+  if (t_down < 0.0 && t_down >= -1e-12 * (std::abs(a) + std::abs(u)) / J) t_down = 0.0;
   return t_down >= 0.0;
+}
+
+// A duration that must be non-negative, computed with rounding: tiny negatives are zero, others NaN.
+double non_negative(double t, double scale) {
+  if (t >= 0.0) return t;
+  return t >= -1e-12 * scale ? 0.0 : kNaN;
 }
 
 struct Step1Context {
@@ -609,10 +617,11 @@ double family_acc1(const Step1Context& c, double t1, Profile* out) {
   const double J = c.l.jerk, amin = c.l.amin;
   const State s1 = integrate(c.s, J, t1);
   const double a1 = s1.acceleration;
-  const double t35 = (a1 - amin) / J;
+  const double t35 = non_negative((a1 - amin) / J, (std::abs(a1) + std::abs(amin)) / J);
   const double t7 = -amin / J;
-  const double t6 = (c.vf - s1.velocity - (a1 * a1 - 2.0 * amin * amin) / (2.0 * J)) / amin;
-  if (t35 < 0.0 || t6 < 0.0) return kNaN;
+  const double t6 = non_negative((c.vf - s1.velocity - (a1 * a1 - 2.0 * amin * amin) / (2.0 * J)) / amin,
+                                 (std::abs(c.vf) + std::abs(s1.velocity) + (a1 * a1 + amin * amin) / J) / -amin);
+  if (std::isnan(t35) || std::isnan(t6)) return kNaN;
   const State e = integrate(integrate(integrate(s1, -J, t35), 0.0, t6), J, t7);
   if (out) {
     out->push(t1, J);
@@ -631,8 +640,9 @@ double family_acc0_acc1(const Step1Context& c, double t2, Profile* out) {
   const State s2 = integrate(integrate(c.s, J, t1), 0.0, t2);
   const double t35 = (amax - amin) / J;
   const double t7 = -amin / J;
-  const double t6 = (c.vf - s2.velocity - (amax * amax - 2.0 * amin * amin) / (2.0 * J)) / amin;
-  if (t6 < 0.0) return kNaN;
+  const double t6 = non_negative((c.vf - s2.velocity - (amax * amax - 2.0 * amin * amin) / (2.0 * J)) / amin,
+                                 (std::abs(c.vf) + std::abs(s2.velocity) + (amax * amax + amin * amin) / J) / -amin);
+  if (std::isnan(t6)) return kNaN;
   const State e = integrate(integrate(integrate(s2, -J, t35), 0.0, t6), J, t7);
   if (out) {
     out->push(t1, J);
@@ -749,7 +759,9 @@ int distinct_durations(const Candidates& c, double* out) {
   int n = 0;
   for (int k = 0; k < c.count; ++k) {
     const double t = sorted[k];
-    if (n > 0 && t - out[n - 1] <= 1e-9 * std::max(1.0, t)) continue;
+    // Solutions found at a family boundary by two families, or a double root found twice, agree
+    // only to the accuracy of the root (about the square root of the rounding for a double root).
+    if (n > 0 && t - out[n - 1] <= 1e-8 * std::max(1.0, t)) continue;
     out[n++] = t;
   }
   return n;

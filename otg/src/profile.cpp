@@ -55,7 +55,13 @@ State Profile::at_time(double t, double* jerk) const {
     const Segment& seg = segments[k];
     if (t <= elapsed + seg.duration) {
       if (jerk) *jerk = seg.jerk;
-      return integrate(k ? ends[k - 1] : start, seg.jerk, std::max(0.0, t - elapsed));
+      // Far from the start, t - elapsed carries the rounding of large times; multiplied by a large
+      // jerk it could push the acceleration past the segment's end values, which bound it exactly.
+      const State& from = k ? ends[k - 1] : start;
+      State s = integrate(from, seg.jerk, std::clamp(t - elapsed, 0.0, seg.duration));
+      s.acceleration = std::clamp(s.acceleration, std::min(from.acceleration, ends[k].acceleration),
+                                  std::max(from.acceleration, ends[k].acceleration));
+      return s;
     }
     elapsed += seg.duration;
   }

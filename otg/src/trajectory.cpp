@@ -4,7 +4,9 @@ namespace reflexplan::otg {
 
 bool BlockedIntervals::blocks(double t) const {
   for (std::size_t k = 0; k < count; ++k) {
-    if (t > intervals[k].begin && t < intervals[k].end) return true;
+    // A duration within rounding of the begin is reachable: it is the end of the branch before.
+    const double tol = 1e-9 * std::max(1.0, intervals[k].begin);
+    if (t > intervals[k].begin + tol && t < intervals[k].end) return true;
   }
   return false;
 }

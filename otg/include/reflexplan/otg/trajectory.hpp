@@ -17,7 +17,8 @@ struct BlockedIntervals {
   std::array<Interval, 2> intervals{};
   std::size_t count = 0;
 
-  /// True when duration t lies strictly inside one of the intervals.
+  /// True when duration t lies strictly inside one of the intervals (more than rounding, 1e-9
+  /// relative, past its begin).
   bool blocks(double t) const;
 };
 
