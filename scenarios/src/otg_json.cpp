@@ -316,7 +316,8 @@ std::string otg_result_line(otg::Result result, const otg::Trajectory& trajector
       json dof = json::array();
       double total = 0.0;
       for (std::size_t k = 0; k < p.count; ++k) {
-        dof.push_back(json::array({p.segments[k].duration, p.segments[k].jerk}));
+        const double jerk = p.segments[k].jerk == 0.0 ? 0.0 : p.segments[k].jerk;  // no "-0.0"
+        dof.push_back(json::array({p.segments[k].duration, jerk}));
         total += p.segments[k].duration;
       }
       // DOFs that finish early (synchronization "none") move on with zero jerk.
