@@ -214,3 +214,24 @@ TEST(OtgCli, SoakReportsNoFailuresOnASmallRun) {
 }
 
 }  // namespace
+
+// The JSON-lines writer used for failure reports round-trips through the parser bit for bit.
+#include "reflexplan/scenarios/otg_json.hpp"
+#include "reflexplan/scenarios/otg_random.hpp"
+
+namespace {
+
+TEST(OtgJson, InputLinesRoundTrip) {
+  using namespace reflexplan;
+  for (std::uint64_t i = 0; i < 3000; ++i) {
+    scenarios::Random r(scenarios::problem_seed(99, i));
+    const auto family = static_cast<scenarios::Family>(i % 3);
+    const otg::Input in = scenarios::random_problem(family, r, scenarios::RandomOptions::all());
+    const std::string line = scenarios::otg_input_line(in);
+    const scenarios::OtgParse p = scenarios::parse_otg_input(line);
+    ASSERT_TRUE(p.ok) << p.error << "\n" << line;
+    ASSERT_TRUE(p.input == in) << line;
+  }
+}
+
+}  // namespace
