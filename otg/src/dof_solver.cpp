@@ -421,6 +421,12 @@ VelocityChange velocity_change(double v, double a, double vt, const DofLimits& l
   const double J = l.jerk;
   const double v_natural = v + a * std::abs(a) / (2.0 * J);  // velocity when a is brought to 0 at once
   VelocityChange c{};
+  // At vt = v_natural the durations depend on the square root of the difference: snap a difference
+  // at the level of rounding to the single arc that brings a to zero.
+  if (std::abs(vt - v_natural) <= 1e-14 * (std::abs(v) + std::abs(vt) + a * a / J)) {
+    c = {0.0, 0.0, std::abs(a) / J, a > 0 ? J : -J, 0.0, a > 0 ? -J : J};
+    return c;
+  }
   if (vt >= v_natural) {
     double peak = std::sqrt(std::max(0.0, J * (vt - v) + a * a / 2.0));
     if (peak > l.amax) {
