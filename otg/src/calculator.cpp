@@ -112,7 +112,10 @@ bool phase_synchronize(const Input& in, Trajectory& traj) {
     line.amin = std::max(line.amin, amin);
     line.jerk = std::min(line.jerk, l.jerk * inv);
   }
-  if (s_vf > line.vmax || s_vf < line.vmin) return false;
+  // A target velocity on a DOF's limit maps to the line's limit up to rounding.
+  const double vtol = 1e-12 * std::max(1.0, std::abs(s_vf));
+  if (s_vf > line.vmax + vtol || s_vf < line.vmin - vtol) return false;
+  s_vf = std::clamp(s_vf, line.vmin, line.vmax);
 
   Profile line_profile;
   const State s0{0.0, s_v0, s_a0};
@@ -173,8 +176,8 @@ bool phase_synchronize(const Input& in, Trajectory& traj) {
 }  // namespace
 
 Result calculate(const Input& in, Trajectory& traj, std::string* reason) {
-  const std::string problem = validate(in);
-  if (!problem.empty()) {
+  char problem[256];
+  if (!validate(in, problem, sizeof problem)) {
     if (reason) *reason = problem;
     return in.dofs() > kMaxDofs ? Result::error_too_many_dofs : Result::error_invalid_input;
   }

@@ -60,8 +60,12 @@ Result Generator::update(const Input& input, Output& output) {
 
   output.new_calculation = !predicted;
   if (!predicted) {
-    std::string* no_reason = nullptr;
-    const Result r = calculate(input, trajectory_, no_reason);
+    if (!validate(input, reason_, sizeof reason_)) {
+      output.error = reason_;
+      have_last_ = false;
+      return input.dofs() > kMaxDofs ? Result::error_too_many_dofs : Result::error_invalid_input;
+    }
+    const Result r = calculate(input, trajectory_, nullptr);
     if (is_error(r)) {
       std::snprintf(reason_, sizeof reason_, "calculate failed: %s", to_string(r));
       output.error = reason_;
@@ -70,15 +74,16 @@ Result Generator::update(const Input& input, Output& output) {
     }
     last_input_ = input;
     have_last_ = true;
-    time_ = 0.0;
+    cycles_ = 0;
   }
 
-  time_ += cycle_;
-  trajectory_.at_time(time_, output.new_position.data(), output.new_velocity.data(), output.new_acceleration.data(),
+  // Counting cycles rather than summing Δt keeps the time free of accumulated rounding.
+  const double time = static_cast<double>(++cycles_) * cycle_;
+  trajectory_.at_time(time, output.new_position.data(), output.new_velocity.data(), output.new_acceleration.data(),
                       output.new_jerk.data());
-  output.time = time_;
+  output.time = time;
   if (output.new_calculation) output.trajectory = trajectory_;
-  if (time_ >= trajectory_.duration) {
+  if (time >= trajectory_.duration) {
     return Result::finished;
   }
   return Result::working;

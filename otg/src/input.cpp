@@ -18,17 +18,12 @@ Input::Input(std::size_t dofs)
       max_jerk(dofs, 1.0),
       enabled(dofs, true) {}
 
-namespace {
-
-std::string format(const char* fmt, const char* field, std::size_t dof, double value) {
-  char buffer[256];
-  std::snprintf(buffer, sizeof buffer, fmt, field, dof, value);
-  return buffer;
-}
-
-}  // namespace
-
-std::string validate(const Input& in) {
+bool validate(const Input& in, char* reason, std::size_t size) {
+  // Writes the reason and reports failure; snprintf into the caller's buffer allocates nothing.
+  auto fail = [&](const char* fmt, auto... args) {
+    if (reason && size > 0) std::snprintf(reason, size, fmt, args...);
+    return false;
+  };
   const std::size_t n = in.dofs();
   struct Field {
     const char* name;
@@ -39,61 +34,54 @@ std::string validate(const Input& in) {
       {"current_acceleration", &in.current_acceleration}, {"target_position", &in.target_position},
       {"target_velocity", &in.target_velocity},           {"max_velocity", &in.max_velocity},
       {"max_acceleration", &in.max_acceleration},         {"max_jerk", &in.max_jerk}};
-  if (n == 0) return "current_position must have at least one entry";
-  if (n > kMaxDofs) {
-    return "current_position has " + std::to_string(n) + " DOFs, more than the " + std::to_string(kMaxDofs) +
-           " supported";
-  }
+  if (n == 0) return fail("%s", "current_position must have at least one entry");
+  if (n > kMaxDofs) return fail("current_position has %zu DOFs, more than the %zu supported", n, kMaxDofs);
   for (const auto& f : fields) {
     if (f.values->size() != n) {
-      return std::string(f.name) + " has " + std::to_string(f.values->size()) + " entries, current_position has " +
-             std::to_string(n);
+      return fail("%s has %zu entries, current_position has %zu", f.name, f.values->size(), n);
     }
   }
-  if (in.enabled.size() != n) {
-    return "enabled has " + std::to_string(in.enabled.size()) + " entries, current_position has " + std::to_string(n);
-  }
+  if (in.enabled.size() != n) return fail("enabled has %zu entries, current_position has %zu", in.enabled.size(), n);
   if (in.min_velocity && in.min_velocity->size() != n) {
-    return "min_velocity has " + std::to_string(in.min_velocity->size()) + " entries, current_position has " +
-           std::to_string(n);
+    return fail("min_velocity has %zu entries, current_position has %zu", in.min_velocity->size(), n);
   }
   if (in.min_acceleration && in.min_acceleration->size() != n) {
-    return "min_acceleration has " + std::to_string(in.min_acceleration->size()) + " entries, current_position has " +
-           std::to_string(n);
+    return fail("min_acceleration has %zu entries, current_position has %zu", in.min_acceleration->size(), n);
   }
   for (const auto& f : fields) {
     for (std::size_t i = 0; i < n; ++i) {
-      if (!std::isfinite((*f.values)[i])) return format("%s[%zu] must be finite, got %g", f.name, i, (*f.values)[i]);
+      if (!std::isfinite((*f.values)[i])) return fail("%s[%zu] must be finite, got %g", f.name, i, (*f.values)[i]);
     }
   }
   for (std::size_t i = 0; i < n; ++i) {
-    if (!(in.max_velocity[i] > 0)) return format("%s[%zu] must be > 0, got %g", "max_velocity", i, in.max_velocity[i]);
-    if (!(in.max_acceleration[i] > 0))
-      return format("%s[%zu] must be > 0, got %g", "max_acceleration", i, in.max_acceleration[i]);
-    if (!(in.max_jerk[i] > 0)) return format("%s[%zu] must be > 0, got %g", "max_jerk", i, in.max_jerk[i]);
+    if (!(in.max_velocity[i] > 0)) return fail("max_velocity[%zu] must be > 0, got %g", i, in.max_velocity[i]);
+    if (!(in.max_acceleration[i] > 0)) {
+      return fail("max_acceleration[%zu] must be > 0, got %g", i, in.max_acceleration[i]);
+    }
+    if (!(in.max_jerk[i] > 0)) return fail("max_jerk[%zu] must be > 0, got %g", i, in.max_jerk[i]);
     const double vmin = in.min_velocity_of(i);
     const double amin = in.min_acceleration_of(i);
-    if (!(vmin < 0) || !std::isfinite(vmin))
-      return format("%s[%zu] must be < 0 and finite, got %g", "min_velocity", i, vmin);
-    if (!(amin < 0) || !std::isfinite(amin))
-      return format("%s[%zu] must be < 0 and finite, got %g", "min_acceleration", i, amin);
-    if (in.enabled[i] && in.control_interface == ControlInterface::position) {
-      const double vt = in.target_velocity[i];
-      if (vt > in.max_velocity[i] || vt < vmin) {
-        return format("%s[%zu] = %g lies outside [min_velocity, max_velocity]", "target_velocity", i, vt);
-      }
+    if (!(vmin < 0) || !std::isfinite(vmin)) return fail("min_velocity[%zu] must be < 0 and finite, got %g", i, vmin);
+    if (!(amin < 0) || !std::isfinite(amin)) {
+      return fail("min_acceleration[%zu] must be < 0 and finite, got %g", i, amin);
     }
-    if (in.enabled[i] && in.control_interface == ControlInterface::velocity) {
+    if (in.enabled[i]) {
       const double vt = in.target_velocity[i];
       if (vt > in.max_velocity[i] || vt < vmin) {
-        return format("%s[%zu] = %g lies outside [min_velocity, max_velocity]", "target_velocity", i, vt);
+        return fail("target_velocity[%zu] = %g lies outside [min_velocity, max_velocity] = [%g, %g]", i, vt, vmin,
+                    in.max_velocity[i]);
       }
     }
   }
   if (in.minimum_duration && !(std::isfinite(*in.minimum_duration) && *in.minimum_duration >= 0)) {
-    return "minimum_duration must be >= 0 and finite, got " + std::to_string(*in.minimum_duration);
+    return fail("minimum_duration must be >= 0 and finite, got %g", *in.minimum_duration);
   }
-  return {};
+  return true;
+}
+
+std::string validate(const Input& in) {
+  char reason[256];
+  return validate(in, reason, sizeof reason) ? std::string() : std::string(reason);
 }
 
 const char* to_string(Synchronization s) {

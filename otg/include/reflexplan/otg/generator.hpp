@@ -50,7 +50,7 @@ class Generator {
   double cycle_;
   Input last_input_;
   bool have_last_ = false;
-  double time_ = 0.0;
+  std::size_t cycles_ = 0;  // cycles since the stored trajectory was calculated; time = cycles_ * cycle_
   Trajectory trajectory_;
   char reason_[256] = {};
 };

@@ -63,9 +63,12 @@ struct Input {
   bool operator==(const Input&) const = default;
 };
 
-/// Checks sizes, finiteness and signs. Returns an empty string when valid, otherwise a reason that
-/// names the field and DOF at fault (e.g. "max_jerk[2] must be > 0 and finite, got 0"). Allocates only
-/// when it reports an error.
+/// Checks sizes, finiteness and signs. Returns true when valid; otherwise writes a reason that names
+/// the field and DOF at fault (e.g. "max_jerk[2] must be > 0, got 0") into `reason` (at most `size`
+/// bytes, NUL-terminated). Allocates nothing: usable in the per-cycle path.
+bool validate(const Input& input, char* reason, std::size_t size);
+
+/// The same check; returns an empty string when valid, otherwise the reason.
 std::string validate(const Input& input);
 
 const char* to_string(Synchronization s);
