@@ -860,6 +860,58 @@ double family_udud(const Step2Context& c, double x, bool late, Profile* out) {
   return e.position - c.pf;
 }
 
+// UDUD with the trough held at amin: +J x, -J down to amin, hold, +J up to a3, -J to zero. The
+// hold and a3 follow from the duration and the final velocity (a quadratic in a3).
+double family_udud_trough(const Step2Context& c, double x, Profile* out) {
+  const double J = c.l.jerk, amin = c.l.amin;
+  const State s1 = integrate(c.s, J, x);
+  const double a1 = s1.acceleration, Tm = c.T;
+  if (a1 < amin) return kNaN;
+  const double D = s1.velocity + a1 * a1 / (2.0 * J) - amin * amin / J + amin * (Tm - x) - amin * (a1 - 2.0 * amin) / J;
+  const double disc = amin * amin - J * (D - c.vf);
+  if (disc < 0.0) return kNaN;
+  const double a3 = amin + std::sqrt(disc);
+  if (a3 < 0.0 || a3 > c.l.amax) return kNaN;
+  const double y = (a1 - amin) / J, z = (a3 - amin) / J, w = a3 / J;
+  const double h2 = Tm - x - y - z - w;
+  if (h2 < 0.0) return kNaN;
+  const State e = integrate(integrate(integrate(integrate(s1, -J, y), 0.0, h2), J, z), -J, w);
+  if (out) {
+    out->push(x, J);
+    out->push(y, -J);
+    out->push(h2, 0.0);
+    out->push(z, J);
+    out->push(w, -J);
+    snap_tail(*out, c.vf);
+  }
+  return e.position - c.pf;
+}
+
+// UDUD with the second peak held at amax: +J x, -J down to a2, +J up to amax, hold, -J to zero.
+double family_udud_peak(const Step2Context& c, double x, Profile* out) {
+  const double J = c.l.jerk, amax = c.l.amax;
+  const State s1 = integrate(c.s, J, x);
+  const double a1 = s1.acceleration, Tm = c.T;
+  const double C = s1.velocity + a1 * a1 / (2.0 * J) + amax * amax / J + amax * (Tm - x) - amax * (a1 + 2.0 * amax) / J;
+  const double disc = amax * amax - J * (c.vf - C);
+  if (disc < 0.0) return kNaN;
+  const double a2 = amax - std::sqrt(disc);
+  if (a2 > a1 || a2 < c.l.amin) return kNaN;
+  const double y = (a1 - a2) / J, z = (amax - a2) / J, w = amax / J;
+  const double h3 = Tm - x - y - z - w;
+  if (h3 < 0.0) return kNaN;
+  const State e = integrate(integrate(integrate(integrate(s1, -J, y), J, z), 0.0, h3), -J, w);
+  if (out) {
+    out->push(x, J);
+    out->push(y, -J);
+    out->push(z, J);
+    out->push(h3, 0.0);
+    out->push(w, -J);
+    snap_tail(*out, c.vf);
+  }
+  return e.position - c.pf;
+}
+
 // A profile of exactly T with end position p (in original coordinates), for blending.
 struct Member {
   Profile profile;
@@ -1077,6 +1129,16 @@ bool fixed_time_position(const State& start, double pf, double vf, const DofLimi
         Profile m;
         m.reset(c.s);
         if (std::isnan(family_udud(c, roots[r], late, &m))) continue;
+        if (consider(m, d)) return true;
+      }
+    }
+    for (auto family : {family_udud_trough, family_udud_peak}) {
+      auto residual = [&](double x) { return family(c, x, nullptr); };
+      const int n = find_roots(residual, 0.0, x_max, roots);
+      for (int r = 0; r < n; ++r) {
+        Profile m;
+        m.reset(c.s);
+        if (std::isnan(family(c, roots[r], &m))) continue;
         if (consider(m, d)) return true;
       }
     }

@@ -5,6 +5,7 @@
 #include <cstdarg>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 #include <vector>
 
 namespace reflexplan::scenarios {
@@ -22,8 +23,8 @@ LState advance(const LState& s, LD jerk, LD t) {
 }
 
 struct Point {
-  LD t;        // from the profile start (s)
-  LState s;    // state at t
+  LD t;      // from the profile start (s)
+  LState s;  // state at t
   std::size_t segment;
 };
 
@@ -37,7 +38,9 @@ std::string fmt(const char* format, ...) {
   return buffer;
 }
 
-double scale(double x) { return std::max(1.0, std::abs(x)); }
+double scale(double x) {
+  return std::max(1.0, std::abs(x));
+}
 
 // Interior points of a segment where the velocity has an extremum (a = 0) or the position has one
 // (v = 0); the caller adds the boundaries.
@@ -157,13 +160,16 @@ std::string check_trajectory(const otg::Input& in, const otg::Trajectory& traj, 
   if (traj.dofs() != n || traj.min_durations.size() != n || traj.blocked_intervals.size() != n) {
     return fmt("trajectory has %zu DOFs, input %zu", traj.dofs(), n);
   }
-  if (!std::isfinite(traj.duration) || traj.duration < 0) return fmt("duration %.17g is not finite and >= 0", traj.duration);
+  if (!std::isfinite(traj.duration) || traj.duration < 0)
+    return fmt("duration %.17g is not finite and >= 0", traj.duration);
   const bool velocity_interface = in.control_interface == otg::ControlInterface::velocity;
   const double dur = traj.duration;
   const double t_tol = o.time_tolerance * std::max(1.0, dur);
   double lower = in.minimum_duration.value_or(0.0);
   std::vector<std::vector<Point>> points(n);
   std::vector<LD> totals(n, 0);
+  // Per DOF, the rounding floor of the segment representation (see "Target reached").
+  std::vector<double> p_floors(n, 0.0), v_floors(n, 0.0);
 
   // Phase synchronization moves along one line with the tightest of the DOFs' jerk limits scaled
   // to the line, so a DOF brakes an out-of-limit state with that jerk, not its own: the Variant B
@@ -234,13 +240,29 @@ std::string check_trajectory(const otg::Input& in, const otg::Trajectory& traj, 
     }
     if (md > dur + t_tol) return fmt("DOF %zu: min_duration %.17g exceeds duration %.17g", i, md, dur);
 
-    // Target reached.
+    // Target reached. Besides the tolerance relative to the target, the segments as
+    // (duration, jerk) pairs cannot do better than the rounding of their own scale: an acceleration
+    // A known to one ulp, held over a cruise of length T, moves the end by ~eps·A·T²/2; a velocity V
+    // by ~eps·V·T. That representational floor is added (4 ulp of each term).
+    LD p_max = 0, v_max = 0, a_max = 0;
+    for (const Point& q : pts) {
+      p_max = std::max(p_max, std::abs(q.s.p));
+      v_max = std::max(v_max, std::abs(q.s.v));
+      a_max = std::max(a_max, std::abs(q.s.a));
+    }
+    constexpr double kEps = std::numeric_limits<double>::epsilon();
+    const double T_end = static_cast<double>(t);
+    const double p_floor = 4 * kEps * static_cast<double>(p_max + v_max * T_end + a_max * T_end * T_end / 2);
+    const double v_floor = 4 * kEps * static_cast<double>(v_max + a_max * T_end);
+    p_floors[i] = p_floor;
+    v_floors[i] = v_floor;
     const double pe = static_cast<double>(s.p), ve = static_cast<double>(s.v), ae = static_cast<double>(s.a);
-    if (!velocity_interface && std::abs(pe - in.target_position[i]) > o.position_tolerance * scale(in.target_position[i])) {
+    if (!velocity_interface &&
+        std::abs(pe - in.target_position[i]) > o.position_tolerance * scale(in.target_position[i]) + p_floor) {
       return fmt("DOF %zu: final position %.17g, target %.17g (error %.3g)", i, pe, in.target_position[i],
                  pe - in.target_position[i]);
     }
-    if (std::abs(ve - in.target_velocity[i]) > o.velocity_tolerance * scale(in.target_velocity[i])) {
+    if (std::abs(ve - in.target_velocity[i]) > o.velocity_tolerance * scale(in.target_velocity[i]) + v_floor) {
       return fmt("DOF %zu: final velocity %.17g, target %.17g (error %.3g)", i, ve, in.target_velocity[i],
                  ve - in.target_velocity[i]);
     }
@@ -250,7 +272,8 @@ std::string check_trajectory(const otg::Input& in, const otg::Trajectory& traj, 
     // full jerk keeps the velocity inside; from a safe state on, the limits must hold. Before that
     // (Variant B) the velocity may only overshoot as far as is unavoidable, the acceleration must
     // return at full jerk, and nothing may leave the limits again once it has been brought inside.
-    const double vtol_hi = o.limit_tolerance * scale(l.vmax), vtol_lo = o.limit_tolerance * scale(l.vmin);
+    const double vtol_hi = o.limit_tolerance * scale(l.vmax) + v_floor,
+                 vtol_lo = o.limit_tolerance * scale(l.vmin) + v_floor;
     const double atol_hi = o.limit_tolerance * scale(l.amax), atol_lo = o.limit_tolerance * scale(l.amin);
     const LD a0 = prof.start.acceleration, v0 = prof.start.velocity;
     const LD jb = brake_jerk[i];
@@ -279,8 +302,9 @@ std::string check_trajectory(const otg::Input& in, const otg::Trajectory& traj, 
         const double j = prof.segments[pt.segment].jerk;
         const double jt = o.limit_tolerance * scale(l.jmax);
         if ((q.a > l.amax + atol_hi && j > -brake_jerk[i] + jt) || (q.a < l.amin - atol_lo && j < brake_jerk[i] - jt)) {
-          return fmt("DOF %zu: acceleration %.17g outside its limits at t=%.17g returns with jerk %.17g, not at full jerk",
-                     i, static_cast<double>(q.a), static_cast<double>(pt.t), j);
+          return fmt(
+              "DOF %zu: acceleration %.17g outside its limits at t=%.17g returns with jerk %.17g, not at full jerk", i,
+              static_cast<double>(q.a), static_cast<double>(pt.t), j);
         }
       }
       if (!safe && v_in && a_in) {
@@ -344,7 +368,7 @@ std::string check_trajectory(const otg::Input& in, const otg::Trajectory& traj, 
       const LState e = advance(s, jerk, std::max<LD>(0, t - elapsed));
       const double ep = static_cast<double>(e.p), ev = static_cast<double>(e.v), ea = static_cast<double>(e.a);
       const double tol = o.evaluation_tolerance * std::max(1.0, t);
-      if (std::abs(p[i] - ep) > tol * scale(ep) || std::abs(v[i] - ev) > tol * scale(ev) ||
+      if (std::abs(p[i] - ep) > tol * scale(ep) + p_floors[i] || std::abs(v[i] - ev) > tol * scale(ev) + v_floors[i] ||
           std::abs(a[i] - ea) > tol * scale(ea)) {
         return fmt("at_time(%.17g) DOF %zu gives (%.17g, %.17g, %.17g), the segments give (%.17g, %.17g, %.17g)", t, i,
                    p[i], v[i], a[i], ep, ev, ea);
@@ -356,10 +380,9 @@ std::string check_trajectory(const otg::Input& in, const otg::Trajectory& traj, 
         const bool start_safe = v0 <= l.vmax && v0 >= l.vmin && a0 <= l.amax && a0 >= l.amin &&
                                 v0 + a0 * std::abs(a0) / (2 * brake_jerk[i]) <= l.vmax &&
                                 v0 + a0 * std::abs(a0) / (2 * brake_jerk[i]) >= l.vmin;
-        if (start_safe && (v[i] > l.vmax + o.limit_tolerance * scale(l.vmax) ||
-                           v[i] < l.vmin - o.limit_tolerance * scale(l.vmin) ||
-                           a[i] > l.amax + o.limit_tolerance * scale(l.amax) ||
-                           a[i] < l.amin - o.limit_tolerance * scale(l.amin))) {
+        if (start_safe &&
+            (v[i] > l.vmax + o.limit_tolerance * scale(l.vmax) || v[i] < l.vmin - o.limit_tolerance * scale(l.vmin) ||
+             a[i] > l.amax + o.limit_tolerance * scale(l.amax) || a[i] < l.amin - o.limit_tolerance * scale(l.amin))) {
           return fmt("at_time(%.17g) DOF %zu: v=%.17g a=%.17g outside the limits", t, i, v[i], a[i]);
         }
       }
@@ -389,7 +412,8 @@ std::string check_trajectory(const otg::Input& in, const otg::Trajectory& traj, 
     }
     if (!velocity_interface) {
       const double pf = in.target_position[i] + vf * (after - static_cast<double>(totals[i]));
-      if (std::abs(p[i] - pf) > 2 * o.position_tolerance * scale(pf) * (1.0 + after - static_cast<double>(totals[i]))) {
+      if (std::abs(p[i] - pf) >
+          2 * o.position_tolerance * scale(pf) * (1.0 + after - static_cast<double>(totals[i])) + p_floors[i]) {
         return fmt("after the end, DOF %zu is at %.17g, expected %.17g", i, p[i], pf);
       }
     }
@@ -403,7 +427,8 @@ std::string check_trajectory(const otg::Input& in, const otg::Trajectory& traj, 
     const otg::PositionExtrema e = traj.position_extrema(i);
     // Evaluation round-off grows with the magnitudes along the path: an absolute tolerance
     // relative to the largest |p| of the DOF.
-    const double tol = o.position_tolerance * std::max(scale(static_cast<double>(lo)), scale(static_cast<double>(hi)));
+    const double tol =
+        o.position_tolerance * std::max(scale(static_cast<double>(lo)), scale(static_cast<double>(hi))) + p_floors[i];
     if (std::abs(e.max - static_cast<double>(hi)) > tol || std::abs(e.min - static_cast<double>(lo)) > tol) {
       return fmt("position_extrema(%zu) = [%.17g, %.17g], the segments give [%.17g, %.17g]", i, e.min, e.max,
                  static_cast<double>(lo), static_cast<double>(hi));
