@@ -35,7 +35,7 @@ void set_reason(std::string* reason, const char* what, std::size_t dof) {
 // profile shape. The 1-D problem along the line uses, per direction, the tightest of the DOFs'
 // limits scaled to the line, so no DOF's limits are broken (the seed's choice of a reference DOF
 // could break them). Returns false when the conditions do not hold.
-bool phase_synchronize(const Input& in, Trajectory& traj) {
+bool phase_synchronize(const Input& in, Trajectory& traj, bool& nothing_moves) {
   const std::size_t n = in.dofs();
   const bool velocity_interface = in.control_interface == ControlInterface::velocity;
   // Direction: the largest of the candidate vectors.
@@ -61,7 +61,10 @@ bool phase_synchronize(const Input& in, Trajectory& traj) {
       which = k;
     }
   }
-  if (which < 0 || best == 0.0) return false;  // nothing moves: time synchronization handles it
+  if (which < 0 || best == 0.0) {
+    nothing_moves = true;  // a point is a straight line; time synchronization computes it
+    return false;
+  }
   for (std::size_t i = 0; i < n; ++i) {
     const double c = which == 0 ? dp(i) : which == 1 ? dv(i) : which == 2 ? v0(i) : which == 3 ? a0(i) : vf(i);
     dir[i] = in.enabled[i] ? c / best : 0.0;
@@ -116,6 +119,15 @@ bool phase_synchronize(const Input& in, Trajectory& traj) {
   const double vtol = 1e-12 * std::max(1.0, std::abs(s_vf));
   if (s_vf > line.vmax + vtol || s_vf < line.vmin - vtol) return false;
   s_vf = std::clamp(s_vf, line.vmin, line.vmax);
+  // The line's jerk is the tightest of the DOFs' scaled jerks, so a state every DOF could handle
+  // alone may need recovery along the line; that recovery would cost some DOF its limits.
+  {
+    const double v_zero = s_v0 + s_a0 * std::abs(s_a0) / (2.0 * line.jerk);
+    if (s_a0 > line.amax || s_a0 < line.amin ||
+        (!velocity_interface && (s_v0 > line.vmax || s_v0 < line.vmin || v_zero > line.vmax || v_zero < line.vmin))) {
+      return false;
+    }
+  }
 
   Profile line_profile;
   const State s0{0.0, s_v0, s_a0};
@@ -226,7 +238,10 @@ Result calculate(const Input& in, Trajectory& traj, std::string* reason) {
     }
   }
 
-  if (in.synchronization == Synchronization::phase && phase_synchronize(in, traj)) {
+  bool nothing_moves = false;
+  traj.phase_synchronized = false;
+  if (in.synchronization == Synchronization::phase && phase_synchronize(in, traj, nothing_moves)) {
+    traj.phase_synchronized = true;
     for (std::size_t i = 0; i < n; ++i) {
       if (!in.enabled[i]) hold_acceleration(state_of(in, i), traj.duration, traj.profiles[i]);
     }
@@ -234,6 +249,7 @@ Result calculate(const Input& in, Trajectory& traj, std::string* reason) {
   }
 
   // Step 2: every DOF that is faster than t_sync is slowed down to reach its target exactly then.
+  traj.phase_synchronized = in.synchronization == Synchronization::phase && nothing_moves;
   traj.duration = t_sync;
   for (std::size_t i = 0; i < n; ++i) {
     const State s = state_of(in, i);

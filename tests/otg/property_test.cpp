@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 #include "reflexplan/otg/calculator.hpp"
 #include "reflexplan/scenarios/otg_check.hpp"
@@ -181,6 +182,55 @@ TEST(OtgProperty, ScaleInvarianceOverTheRange) {
   });
 }
 
+// True when some enabled DOF is outside its limits or will unavoidably leave them (position interface).
+bool needs_recovery(const otg::Input& in) {
+  for (std::size_t i = 0; i < in.dofs(); ++i) {
+    if (!in.enabled[i]) continue;
+    const double v = in.current_velocity[i], a = in.current_acceleration[i];
+    if (a > in.max_acceleration[i] || a < in.min_acceleration_of(i)) return true;
+    if (in.control_interface == otg::ControlInterface::velocity) continue;
+    const double v_zero = v + a * std::abs(a) / (2.0 * in.max_jerk[i]);
+    if (v > in.max_velocity[i] || v < in.min_velocity_of(i) || v_zero > in.max_velocity[i] ||
+        v_zero < in.min_velocity_of(i)) {
+      return true;
+    }
+  }
+  return false;
+}
+
+// The state along the straight line of a collinear input, against the tightest scaled limits (the
+// documented rule of phase synchronization): does it need recovery there?
+bool line_state_needs_recovery(const otg::Input& in) {
+  const std::size_t n = in.dofs();
+  const bool velocity = in.control_interface == otg::ControlInterface::velocity;
+  std::vector<double> d(n, 0.0);
+  double norm = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!in.enabled[i]) continue;
+    d[i] = velocity ? in.target_velocity[i] - in.current_velocity[i] : in.target_position[i] - in.current_position[i];
+    norm += d[i] * d[i];
+  }
+  norm = std::sqrt(norm);
+  if (norm == 0.0) return false;
+  double s_v = 0, s_a = 0, vmax = INFINITY, vmin = -INFINITY, amax = INFINITY, amin = -INFINITY, jerk = INFINITY;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!in.enabled[i] || d[i] == 0.0) continue;
+    const double u = d[i] / norm, inv = 1.0 / std::abs(u);
+    s_v += in.current_velocity[i] * u;
+    s_a += in.current_acceleration[i] * u;
+    vmax = std::min(vmax, (u > 0 ? in.max_velocity[i] : -in.min_velocity_of(i)) * inv);
+    vmin = std::max(vmin, (u > 0 ? in.min_velocity_of(i) : -in.max_velocity[i]) * inv);
+    amax = std::min(amax, (u > 0 ? in.max_acceleration[i] : -in.min_acceleration_of(i)) * inv);
+    amin = std::max(amin, (u > 0 ? in.min_acceleration_of(i) : -in.max_acceleration[i]) * inv);
+    jerk = std::min(jerk, in.max_jerk[i] * inv);
+  }
+  const double tol = 1e-9;
+  const double v_zero = s_v + s_a * std::abs(s_a) / (2.0 * jerk);
+  return s_a > amax * (1 + tol) || s_a < amin * (1 + tol) ||
+         (!velocity &&
+          (s_v > vmax * (1 + tol) || s_v < vmin * (1 + tol) || v_zero > vmax * (1 + tol) || v_zero < vmin * (1 + tol)));
+}
+
 // Phase synchronization on collinear inputs gives a straight path in position space.
 TEST(OtgProperty, PhaseSynchronizationIsStraight) {
   run_problems("phase-straight", 9, problem_count(6000), [](std::uint64_t i, scenarios::Random& r) -> std::string {
@@ -195,6 +245,15 @@ TEST(OtgProperty, PhaseSynchronizationIsStraight) {
     std::string reason;
     if (otg::is_error(otg::calculate(in, t, &reason))) return scenarios::failure_line(in, reason);
     if (std::string e = scenarios::check_trajectory(in, t); !e.empty()) return scenarios::failure_line(in, e);
+    // Phase synchronization is documented for states inside the limits: a state that needs Variant B
+    // recovery is time-synchronized, so that every DOF recovers at its own full jerk.
+    if (needs_recovery(in)) return {};
+    // Along the line, the jerk is the tightest of the scaled jerks: a state that is unsafe there is
+    // time-synchronized (documented); every other collinear input must give a straight path.
+    if (!t.phase_synchronized) {
+      if (!line_state_needs_recovery(in)) return scenarios::failure_line(in, "phase fell back to time");
+      return {};
+    }
     if (std::string e = scenarios::check_straight(in, t); !e.empty()) return scenarios::failure_line(in, e);
     return {};
   });

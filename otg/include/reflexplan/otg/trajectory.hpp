@@ -37,6 +37,9 @@ class Trajectory {
   std::vector<BlockedIntervals> blocked_intervals;
   /// Per DOF, the constant-jerk segments from the current state.
   std::vector<Profile> profiles;
+  /// True when the `phase` synchronization applied (a straight line in position space); false when it
+  /// fell back to `time` (inputs not collinear, or a state that needs recovery along the line).
+  bool phase_synchronized = false;
 
   /// Position, velocity, acceleration and jerk of every DOF at time t (s). The outputs must have
   /// dofs() entries; nothing is allocated. Beyond `duration`, DOFs move on with constant velocity
