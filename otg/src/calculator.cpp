@@ -30,6 +30,17 @@ void set_reason(std::string* reason, const char* what, std::size_t dof) {
   if (reason) *reason = std::string(what) + " (DOF " + std::to_string(dof) + ")";
 }
 
+// Inside the limits, and bringing the acceleration to zero at full jerk keeps the velocity inside
+// (to rounding: a state on a plateau of a profile is on its limit). Otherwise Variant B applies.
+bool safe_state(double v, double a, const DofLimits& l, bool velocity_interface) {
+  const double vt = 1e-9 * std::max({1.0, l.vmax, -l.vmin});
+  const double at = 1e-9 * std::max({1.0, l.amax, -l.amin});
+  if (a > l.amax + at || a < l.amin - at) return false;
+  if (velocity_interface) return true;
+  const double v_zero = v + a * std::abs(a) / (2.0 * l.jerk);
+  return v <= l.vmax + vt && v >= l.vmin - vt && v_zero <= l.vmax + vt && v_zero >= l.vmin - vt;
+}
+
 // Phase synchronization (seed ch. 6): when the position difference, current velocity and
 // acceleration and target velocity are collinear, all DOFs move along one straight line with one
 // profile shape. The 1-D problem along the line uses, per direction, the tightest of the DOFs'
@@ -90,11 +101,7 @@ bool phase_synchronize(const Input& in, Trajectory& traj, bool& nothing_moves) {
     if (!in.enabled[i]) continue;
     const DofLimits l = limits_of(in, i);
     const double v = in.current_velocity[i], a = in.current_acceleration[i];
-    const double v_zero = v + a * std::abs(a) / (2.0 * l.jerk);
-    if (a > l.amax || a < l.amin ||
-        (!velocity_interface && (v > l.vmax || v < l.vmin || v_zero > l.vmax || v_zero < l.vmin))) {
-      return false;
-    }
+    if (!safe_state(v, a, l, velocity_interface)) return false;
   }
   double s_dp = 0, s_v0 = 0, s_a0 = 0, s_vf = 0;
   if (!project(dp, s_dp) || !project(v0, s_v0) || !project(a0, s_a0) || !project(vf, s_vf)) return false;
@@ -122,11 +129,7 @@ bool phase_synchronize(const Input& in, Trajectory& traj, bool& nothing_moves) {
   // The line's jerk is the tightest of the DOFs' scaled jerks, so a state every DOF could handle
   // alone may need recovery along the line; that recovery would cost some DOF its limits.
   {
-    const double v_zero = s_v0 + s_a0 * std::abs(s_a0) / (2.0 * line.jerk);
-    if (s_a0 > line.amax || s_a0 < line.amin ||
-        (!velocity_interface && (s_v0 > line.vmax || s_v0 < line.vmin || v_zero > line.vmax || v_zero < line.vmin))) {
-      return false;
-    }
+    if (!safe_state(s_v0, s_a0, line, velocity_interface)) return false;
   }
 
   Profile line_profile;

@@ -83,7 +83,8 @@ double first_unblocked_duration(const otg::Input& in, const otg::Trajectory& tra
       if (!in.enabled[i]) continue;
       const otg::BlockedIntervals& b = traj.blocked_intervals[i];
       for (std::size_t k = 0; k < b.count && k < b.intervals.size(); ++k) {
-        if (t > b.intervals[k].begin && t < b.intervals[k].end) {
+        // BlockedIntervals::blocks: a duration within rounding of a begin is not blocked.
+        if (b.blocks(t) && t > b.intervals[k].begin && t < b.intervals[k].end) {
           t = b.intervals[k].end;
           moved = true;
         }

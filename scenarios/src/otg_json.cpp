@@ -187,8 +187,8 @@ struct Reader {
 
 constexpr std::pair<const char*, otg::Synchronization> kSynchronizations[] = {
     {"time", otg::Synchronization::time}, {"phase", otg::Synchronization::phase}, {"none", otg::Synchronization::none}};
-constexpr std::pair<const char*, otg::ControlInterface> kInterfaces[] = {
-    {"position", otg::ControlInterface::position}, {"velocity", otg::ControlInterface::velocity}};
+constexpr std::pair<const char*, otg::ControlInterface> kInterfaces[] = {{"position", otg::ControlInterface::position},
+                                                                         {"velocity", otg::ControlInterface::velocity}};
 
 bool parse_object(std::string_view line, json& object, std::string& error) {
   object = json::parse(replace_non_finite_literals(line), nullptr, /*allow_exceptions=*/false);

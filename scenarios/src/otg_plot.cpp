@@ -8,8 +8,15 @@
 namespace reflexplan::scenarios {
 
 Samples::Samples(std::size_t dofs)
-    : position(dofs), velocity(dofs), acceleration(dofs), jerk(dofs), max_velocity(dofs), min_velocity(dofs),
-      max_acceleration(dofs), min_acceleration(dofs), max_jerk(dofs) {}
+    : position(dofs),
+      velocity(dofs),
+      acceleration(dofs),
+      jerk(dofs),
+      max_velocity(dofs),
+      min_velocity(dofs),
+      max_acceleration(dofs),
+      min_acceleration(dofs),
+      max_jerk(dofs) {}
 
 void Samples::add(double t, const double* p, const double* v, const double* a, const double* j,
                   const otg::Input& limits) {
@@ -153,8 +160,8 @@ void write_svg(std::ostream& out, const Samples& s, const PlotOptions& o) {
         << o.panel_height << "\" fill=\"none\" stroke=\"#444\"/>\n";
     for (double t : ay.ticks) {
       out << "<line x1=\"" << left << "\" x2=\"" << left + plot_w << "\" y1=\"" << Y(t) << "\" y2=\"" << Y(t)
-          << "\" stroke=\"#e4e4e4\"/>\n<text x=\"" << left - 6 << "\" y=\"" << Y(t) + 4
-          << "\" text-anchor=\"end\">" << label(t) << "</text>\n";
+          << "\" stroke=\"#e4e4e4\"/>\n<text x=\"" << left - 6 << "\" y=\"" << Y(t) + 4 << "\" text-anchor=\"end\">"
+          << label(t) << "</text>\n";
     }
     for (double t : tx.ticks) {
       out << "<line x1=\"" << X(t) << "\" x2=\"" << X(t) << "\" y1=\"" << y_top << "\" y2=\"" << y_top + o.panel_height

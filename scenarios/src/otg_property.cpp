@@ -18,7 +18,9 @@ std::string num(double x) {
   return b;
 }
 
-bool close(double a, double b, double rel) { return std::abs(a - b) <= rel * std::max(1.0, std::abs(b)); }
+bool close(double a, double b, double rel) {
+  return std::abs(a - b) <= rel * std::max(1.0, std::abs(b));
+}
 
 // The state of every DOF at time t of `traj` as the current state of a copy of `in`.
 otg::Input state_at(const otg::Input& in, const otg::Trajectory& traj, double t) {
@@ -61,10 +63,16 @@ std::string check_problem(const otg::Input& in, Random& random, const PropertyOp
       return "[consistency] calculate from the state at t=" + num(t) + " failed: " + otg::to_string(rr) + ": " + reason;
     }
     if (!close(rest.duration, T - t, o.check.time_tolerance) && !close(rest.duration + t, T, o.check.time_tolerance)) {
-      return "[consistency] from the state at t=" + num(t) + " the duration is " + num(rest.duration) +
-             ", expected " + num(T - t) + " (drift " + num(rest.duration + t - T) + ")";
+      return "[consistency] from the state at t=" + num(t) + " the duration is " + num(rest.duration) + ", expected " +
+             num(T - t) + " (drift " + num(rest.duration + t - T) + ")";
+    }
+    if (std::string e = check_trajectory(mid, rest, o.check); !e.empty()) {
+      return "[consistency] the trajectory from the state at t=" + num(t) + " is invalid: " + e;
     }
     if (o.strict_consistency) {
+      // Only the time-optimal DOFs (those that set the duration) must follow the first trajectory:
+      // their remainder is the unique optimum. Slowed-down DOFs may take another valid profile of
+      // the same duration.
       const std::size_t n = in.dofs();
       std::vector<double> p0(n), v0(n), a0(n), p1(n), v1(n), a1(n);
       for (int s = 0; s <= 32; ++s) {
@@ -72,11 +80,12 @@ std::string check_problem(const otg::Input& in, Random& random, const PropertyOp
         traj.at_time(t + tau, p0.data(), v0.data(), a0.data());
         rest.at_time(tau, p1.data(), v1.data(), a1.data());
         for (std::size_t i = 0; i < n; ++i) {
+          if (!in.enabled[i] || !close(traj.min_durations[i], T, o.check.time_tolerance)) continue;
           const double tol = o.check.evaluation_tolerance;
           if (!close(p1[i], p0[i], tol) || !close(v1[i], v0[i], tol) || !close(a1[i], a0[i], tol)) {
-            return "[strict-consistency] recalculated at t=" + num(t) + ", DOF " + std::to_string(i) + " at t=" +
-                   num(t + tau) + " is (" + num(p1[i]) + ", " + num(v1[i]) + ", " + num(a1[i]) + "), first trajectory (" +
-                   num(p0[i]) + ", " + num(v0[i]) + ", " + num(a0[i]) + ")";
+            return "[strict-consistency] recalculated at t=" + num(t) + ", DOF " + std::to_string(i) +
+                   " at t=" + num(t + tau) + " is (" + num(p1[i]) + ", " + num(v1[i]) + ", " + num(a1[i]) +
+                   "), first trajectory (" + num(p0[i]) + ", " + num(v0[i]) + ", " + num(a0[i]) + ")";
           }
         }
       }
@@ -87,7 +96,8 @@ std::string check_problem(const otg::Input& in, Random& random, const PropertyOp
     const otg::Input m = mirrored(in);
     otg::Trajectory mt(in.dofs());
     const otg::Result mr = otg::calculate(m, mt, &reason);
-    if (otg::is_error(mr)) return std::string("[mirror] mirrored problem failed: ") + otg::to_string(mr) + ": " + reason;
+    if (otg::is_error(mr))
+      return std::string("[mirror] mirrored problem failed: ") + otg::to_string(mr) + ": " + reason;
     if (!close(mt.duration, T, o.check.time_tolerance)) {
       return "[mirror] mirrored duration " + num(mt.duration) + ", original " + num(T);
     }
@@ -134,7 +144,8 @@ std::string check_problem(const otg::Input& in, Random& random, const PropertyOp
     for (std::size_t i = 0; i < in.dofs() && probes[1] < 0; ++i) {
       const otg::BlockedIntervals& b = traj.blocked_intervals[i];
       if (in.enabled[i] && b.count > 0 && b.intervals[0].end > T) {
-        probes[1] = std::max(T, b.intervals[0].begin) + random.uniform() * (b.intervals[0].end - std::max(T, b.intervals[0].begin));
+        probes[1] = std::max(T, b.intervals[0].begin) +
+                    random.uniform() * (b.intervals[0].end - std::max(T, b.intervals[0].begin));
       }
     }
     for (double probe : probes) {
@@ -144,7 +155,8 @@ std::string check_problem(const otg::Input& in, Random& random, const PropertyOp
       otg::Trajectory st(in.dofs());
       const otg::Result sr = otg::calculate(slow, st, &reason);
       if (otg::is_error(sr)) {
-        return "[step2] with minimum_duration " + num(*slow.minimum_duration) + ": " + otg::to_string(sr) + ": " + reason;
+        return "[step2] with minimum_duration " + num(*slow.minimum_duration) + ": " + otg::to_string(sr) + ": " +
+               reason;
       }
       if (std::string e = check_trajectory(slow, st, o.check); !e.empty()) {
         return "[step2] with minimum_duration " + num(*slow.minimum_duration) + ": " + e;

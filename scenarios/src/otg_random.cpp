@@ -18,9 +18,12 @@ std::uint64_t mix(std::uint64_t z) {
 
 std::string_view to_string(Family f) {
   switch (f) {
-    case Family::ruckig: return "ruckig";
-    case Family::book: return "book";
-    case Family::edge: return "edge";
+    case Family::ruckig:
+      return "ruckig";
+    case Family::book:
+      return "book";
+    case Family::edge:
+      return "edge";
   }
   return "?";
 }
@@ -49,25 +52,37 @@ std::uint64_t problem_seed(std::uint64_t seed, std::uint64_t index) {
   return mix(mix(seed + 0x9e3779b97f4a7c15ULL) ^ (index * 0xd1b54a32d192ed03ULL + 0x632be59bd9b4e019ULL));
 }
 
-std::uint64_t Random::next() { return mix(state_ += 0x9e3779b97f4a7c15ULL); }
+std::uint64_t Random::next() {
+  return mix(state_ += 0x9e3779b97f4a7c15ULL);
+}
 
-double Random::uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
+double Random::uniform() {
+  return static_cast<double>(next() >> 11) * 0x1.0p-53;
+}
 
-double Random::uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
+double Random::uniform(double lo, double hi) {
+  return lo + (hi - lo) * uniform();
+}
 
 double Random::normal(double mean, double sigma) {
   const double u1 = 1.0 - uniform(), u2 = uniform();
   return mean + sigma * std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
 }
 
-std::size_t Random::below(std::size_t n) { return static_cast<std::size_t>(uniform() * static_cast<double>(n)) % n; }
+std::size_t Random::below(std::size_t n) {
+  return static_cast<std::size_t>(uniform() * static_cast<double>(n)) % n;
+}
 
 otg::Input random_problem(Family family, Random& r, const RandomOptions& o) {
   std::size_t n = 0;
   switch (family) {
-    case Family::ruckig: n = r.chance(0.5) ? 3 : 7; break;
+    case Family::ruckig:
+      n = r.chance(0.5) ? 3 : 7;
+      break;
     case Family::book:
-    case Family::edge: n = 1 + r.below(6); break;
+    case Family::edge:
+      n = 1 + r.below(6);
+      break;
   }
   if (o.dofs) n = *o.dofs;
   otg::Input in(n);
@@ -100,14 +115,19 @@ otg::Input random_problem(Family family, Random& r, const RandomOptions& o) {
         in.max_acceleration[i] = std::pow(10.0, r.uniform(-2, 2));
         in.max_jerk[i] = std::pow(10.0, r.uniform(-2, 2));
         in.current_position[i] = r.normal(0, 4);
-        in.target_position[i] = r.chance(0.25) ? in.current_position[i]
-                                                : in.current_position[i] + r.normal(0, 4) * std::pow(10.0, r.uniform(-3, 1));
+        in.target_position[i] = r.chance(0.25)
+                                    ? in.current_position[i]
+                                    : in.current_position[i] + r.normal(0, 4) * std::pow(10.0, r.uniform(-3, 1));
         auto pick = [&r](double limit) {
           switch (r.below(4)) {
-            case 0: return limit;
-            case 1: return -limit;
-            case 2: return 0.0;
-            default: return r.uniform(-limit, limit);
+            case 0:
+              return limit;
+            case 1:
+              return -limit;
+            case 2:
+              return 0.0;
+            default:
+              return r.uniform(-limit, limit);
           }
         };
         in.current_velocity[i] = pick(in.max_velocity[i]);

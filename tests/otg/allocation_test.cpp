@@ -21,27 +21,49 @@ void* operator new(std::size_t size) {
   if (void* p = std::malloc(size ? size : 1)) return p;
   throw std::bad_alloc();
 }
-void* operator new[](std::size_t size) { return operator new(size); }
+void* operator new[](std::size_t size) {
+  return operator new(size);
+}
 void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
   g_allocations.fetch_add(1, std::memory_order_relaxed);
   return std::malloc(size ? size : 1);
 }
-void* operator new[](std::size_t size, const std::nothrow_t& tag) noexcept { return operator new(size, tag); }
+void* operator new[](std::size_t size, const std::nothrow_t& tag) noexcept {
+  return operator new(size, tag);
+}
 void* operator new(std::size_t size, std::align_val_t align) {
   g_allocations.fetch_add(1, std::memory_order_relaxed);
   const std::size_t a = static_cast<std::size_t>(align);
   if (void* p = std::aligned_alloc(a, (size + a - 1) / a * a)) return p;
   throw std::bad_alloc();
 }
-void* operator new[](std::size_t size, std::align_val_t align) { return operator new(size, align); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+void* operator new[](std::size_t size, std::align_val_t align) {
+  return operator new(size, align);
+}
+void operator delete(void* p) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, std::size_t) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::align_val_t) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, std::align_val_t) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept {
+  std::free(p);
+}
 
 namespace {
 
@@ -81,7 +103,8 @@ void run_cycles(bool directional) {
       const int what = (cycle / 250) % 6;
       for (std::size_t i = 0; i < kDofs; ++i) {
         if (what == 0 || what == 3) in.target_position[i] = next.target_position[i];
-        if (what == 0) in.target_velocity[i] = std::clamp(next.target_velocity[i], in.min_velocity_of(i), in.max_velocity[i]);
+        if (what == 0)
+          in.target_velocity[i] = std::clamp(next.target_velocity[i], in.min_velocity_of(i), in.max_velocity[i]);
         if (what == 1) {  // tighter limits: Variant B from the current state
           in.max_velocity[i] *= 0.5, in.max_acceleration[i] *= 0.5, in.max_jerk[i] *= 0.8;
           if (in.min_velocity) (*in.min_velocity)[i] *= 0.5;
@@ -92,8 +115,10 @@ void run_cycles(bool directional) {
         if (what == 5) in.enabled[i] = (i % 3) != 0;
       }
       if (what == 3) in.synchronization = otg::Synchronization::phase;
-      if (what == 4) in.synchronization = otg::Synchronization::none, in.control_interface = otg::ControlInterface::velocity;
-      if (what == 5) in.synchronization = otg::Synchronization::time, in.control_interface = otg::ControlInterface::position;
+      if (what == 4)
+        in.synchronization = otg::Synchronization::none, in.control_interface = otg::ControlInterface::velocity;
+      if (what == 5)
+        in.synchronization = otg::Synchronization::time, in.control_interface = otg::ControlInterface::position;
     }
     allocations += counted_update(gen, in, out, result);
     ASSERT_FALSE(otg::is_error(result)) << "cycle " << cycle << ": " << out.error;
@@ -104,9 +129,13 @@ void run_cycles(bool directional) {
   EXPECT_EQ(allocations, 0) << "Generator::update allocated after its first call";
 }
 
-TEST(OtgAllocation, UpdateAllocatesNothingAfterTheFirstCall) { run_cycles(false); }
+TEST(OtgAllocation, UpdateAllocatesNothingAfterTheFirstCall) {
+  run_cycles(false);
+}
 
-TEST(OtgAllocation, UpdateAllocatesNothingWithDirectionalLimits) { run_cycles(true); }
+TEST(OtgAllocation, UpdateAllocatesNothingWithDirectionalLimits) {
+  run_cycles(true);
+}
 
 // Invalid input in the per-cycle path: an error code and reason, no allocation, no exception.
 TEST(OtgAllocation, InvalidInputAllocatesNothing) {

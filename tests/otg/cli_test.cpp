@@ -86,7 +86,8 @@ void expect_error(const std::string& line, const std::vector<std::string>& menti
   const json bad = json::parse(o.lines[0]);
   EXPECT_NE(bad.at("result").get<std::string>(), "ok") << line;
   const std::string error = bad.at("error").get<std::string>();
-  for (const std::string& m : mentions) EXPECT_NE(error.find(m), std::string::npos) << "\"" << error << "\" should name " << m;
+  for (const std::string& m : mentions)
+    EXPECT_NE(error.find(m), std::string::npos) << "\"" << error << "\" should name " << m;
   EXPECT_EQ(json::parse(o.lines[1]).at("result"), "ok");
 }
 
@@ -133,14 +134,17 @@ TEST(OtgCli, ErrorLinesNameKeyAndDof) {
   expect_error(line_with("synchronization", "\"fast\""), {"synchronization", "fast"});
   expect_error(line_with("control_interface", "\"torque\""), {"control_interface", "torque"});
   expect_error(line_with("minimum_duration", "-1"), {"minimum_duration"});
-  expect_error(R"({"current_position":[0.0],"target_position":[1.0],"max_velocity":[1],"max_acceleration":[1]})", {"max_jerk"});
+  expect_error(R"({"current_position":[0.0],"target_position":[1.0],"max_velocity":[1],"max_acceleration":[1]})",
+               {"max_jerk"});
   expect_error(R"({"current_position":[0.0], "max_velocity": [1,)", {"unparsable"});
   expect_error("[1, 2, 3]", {"object"});
 }
 
 TEST(OtgCli, VelocityInterfaceNeedsNoTargetPosition) {
-  const Outcome o = run("otg", R"({"control_interface":"velocity","current_position":[0.0],"current_velocity":[1.0],"target_velocity":[0.0],"max_velocity":[2],"max_acceleration":[1],"max_jerk":[1]})"
-                               "\n");
+  const Outcome o = run(
+      "otg",
+      R"({"control_interface":"velocity","current_position":[0.0],"current_velocity":[1.0],"target_velocity":[0.0],"max_velocity":[2],"max_acceleration":[1],"max_jerk":[1]})"
+      "\n");
   EXPECT_EQ(o.exit_code, 0);
   ASSERT_EQ(o.lines.size(), 1u);
   const json r = json::parse(o.lines[0]);
@@ -191,10 +195,11 @@ TEST(OtgCli, TargetSwitches) {
   const std::string line =
       R"({"current_position":[0.1,0.2],"target_position":[0.8,0.85],"max_velocity":[0.3,0.2],"max_acceleration":[0.2,0.3],"max_jerk":[0.4,0.5]})";
   const fs::path svg = temp_dir() / "switch.svg";
-  const Outcome o = run("otg --plot '" + svg.string() +
-                            R"(' --switch-at 1.674 --switch-target '{"target_position":[0.8,0.6],"target_velocity":[0.1,0.1]}')"
-                            R"( --switch-at reached --switch-target '{"target_position":[0.8,0.85],"target_velocity":[0,0]}')",
-                        line + "\n");
+  const Outcome o =
+      run("otg --plot '" + svg.string() +
+              R"(' --switch-at 1.674 --switch-target '{"target_position":[0.8,0.6],"target_velocity":[0.1,0.1]}')"
+              R"( --switch-at reached --switch-target '{"target_position":[0.8,0.85],"target_velocity":[0,0]}')",
+          line + "\n");
   EXPECT_EQ(o.exit_code, 0);
   ASSERT_EQ(o.lines.size(), 1u);
   const json r = json::parse(o.lines[0]);

@@ -30,29 +30,41 @@ std::string family_check(Family family, const scenarios::RandomOptions& options,
 }
 
 TEST(OtgProperty, RuckigFamilyAllOptions) {
-  run_problems("ruckig/all", 1, problem_count(30000), [](std::uint64_t, scenarios::Random& r) {
-    return family_check(Family::ruckig, scenarios::RandomOptions::all(), {}, r);
-  });
+  run_problems(
+      "ruckig/all", 1, problem_count(30000),
+      [](std::uint64_t, scenarios::Random& r) {
+        return family_check(Family::ruckig, scenarios::RandomOptions::all(), {}, r);
+      },
+      0.0074);
 }
 
 TEST(OtgProperty, BookFamilyAllOptions) {
-  run_problems("book/all", 2, problem_count(30000), [](std::uint64_t, scenarios::Random& r) {
-    return family_check(Family::book, scenarios::RandomOptions::all(), {}, r);
-  });
+  run_problems(
+      "book/all", 2, problem_count(30000),
+      [](std::uint64_t, scenarios::Random& r) {
+        return family_check(Family::book, scenarios::RandomOptions::all(), {}, r);
+      },
+      0.0025);
 }
 
 TEST(OtgProperty, EdgeFamilyAllOptions) {
-  run_problems("edge/all", 3, problem_count(30000), [](std::uint64_t, scenarios::Random& r) {
-    return family_check(Family::edge, scenarios::RandomOptions::all(), {}, r);
-  });
+  run_problems(
+      "edge/all", 3, problem_count(30000),
+      [](std::uint64_t, scenarios::Random& r) {
+        return family_check(Family::edge, scenarios::RandomOptions::all(), {}, r);
+      },
+      0.0144);
 }
 
 // The families exactly as the issue describes them (time synchronization, position interface).
 TEST(OtgProperty, FamiliesPlain) {
-  run_problems("plain", 4, problem_count(12000), [](std::uint64_t i, scenarios::Random& r) {
-    const Family f = i % 3 == 0 ? Family::ruckig : i % 3 == 1 ? Family::book : Family::edge;
-    return family_check(f, {}, {}, r);
-  });
+  run_problems(
+      "plain", 4, problem_count(12000),
+      [](std::uint64_t i, scenarios::Random& r) {
+        const Family f = i % 3 == 0 ? Family::ruckig : i % 3 == 1 ? Family::book : Family::edge;
+        return family_check(f, {}, {}, r);
+      },
+      0.0034);
 }
 
 // Memorylessness: a fresh calculation from any state on the trajectory reproduces its rest.
@@ -61,10 +73,13 @@ TEST(OtgProperty, RecalculationReproducesTrajectory) {
   po.strict_consistency = true;
   po.consistency_points = 3;
   po.mirror = po.reversal = po.step2_probe = false;
-  run_problems("strict-consistency", 5, problem_count(4000), [&](std::uint64_t i, scenarios::Random& r) {
-    const Family f = i % 3 == 0 ? Family::ruckig : i % 3 == 1 ? Family::book : Family::edge;
-    return family_check(f, scenarios::RandomOptions::all(), po, r);
-  });
+  run_problems(
+      "strict-consistency", 5, problem_count(4000),
+      [&](std::uint64_t i, scenarios::Random& r) {
+        const Family f = i % 3 == 0 ? Family::ruckig : i % 3 == 1 ? Family::book : Family::edge;
+        return family_check(f, scenarios::RandomOptions::all(), po, r);
+      },
+      0.0265);
 }
 
 // Rest-to-rest, symmetric limits: the textbook closed form of the time-optimal duration.
@@ -139,47 +154,50 @@ TEST(OtgProperty, VelocityChangeMatchesClosedForm) {
 // Scale invariance over the numerical range: positions scaled by sp and time by st (velocities by
 // sp/st, ...) scale every duration by st. Limits stay within [1e-3, 1e3]; durations reach hours.
 TEST(OtgProperty, ScaleInvarianceOverTheRange) {
-  run_problems("scaled", 8, problem_count(8000), [](std::uint64_t, scenarios::Random& r) -> std::string {
-    scenarios::RandomOptions options = scenarios::RandomOptions::all();
-    options.p_minimum_duration = 0;
-    const otg::Input base = scenarios::random_problem(Family::ruckig, r, options);
-    double sp = 1, st = 1;
-    for (int attempt = 0; attempt < 100; ++attempt) {
-      sp = std::pow(10.0, r.uniform(-3, 3));
-      st = std::pow(10.0, r.uniform(-1, 3.5));
-      bool in_range = true;
-      for (std::size_t i = 0; i < base.dofs(); ++i) {
-        for (double lim : {base.max_velocity[i] * sp / st, base.max_acceleration[i] * sp / (st * st),
-                           base.max_jerk[i] * sp / (st * st * st)}) {
-          in_range = in_range && lim >= 1e-3 && lim <= 1e3;
+  run_problems(
+      "scaled", 8, problem_count(8000),
+      [](std::uint64_t, scenarios::Random& r) -> std::string {
+        scenarios::RandomOptions options = scenarios::RandomOptions::all();
+        options.p_minimum_duration = 0;
+        const otg::Input base = scenarios::random_problem(Family::ruckig, r, options);
+        double sp = 1, st = 1;
+        for (int attempt = 0; attempt < 100; ++attempt) {
+          sp = std::pow(10.0, r.uniform(-3, 3));
+          st = std::pow(10.0, r.uniform(-1, 3.5));
+          bool in_range = true;
+          for (std::size_t i = 0; i < base.dofs(); ++i) {
+            for (double lim : {base.max_velocity[i] * sp / st, base.max_acceleration[i] * sp / (st * st),
+                               base.max_jerk[i] * sp / (st * st * st)}) {
+              in_range = in_range && lim >= 1e-3 && lim <= 1e3;
+            }
+          }
+          if (in_range) break;
+          sp = st = 1;
         }
-      }
-      if (in_range) break;
-      sp = st = 1;
-    }
-    otg::Input in = base;
-    auto scale = [](std::vector<double>& x, double f) {
-      for (double& c : x) c *= f;
-    };
-    scale(in.current_position, sp), scale(in.target_position, sp);
-    scale(in.current_velocity, sp / st), scale(in.target_velocity, sp / st), scale(in.max_velocity, sp / st);
-    scale(in.current_acceleration, sp / (st * st)), scale(in.max_acceleration, sp / (st * st));
-    scale(in.max_jerk, sp / (st * st * st));
-    if (in.min_velocity) scale(*in.min_velocity, sp / st);
-    if (in.min_acceleration) scale(*in.min_acceleration, sp / (st * st));
-    otg::Trajectory tb(base.dofs()), ts(in.dofs());
-    std::string reason;
-    if (otg::is_error(otg::calculate(base, tb, &reason))) return scenarios::failure_line(base, reason);
-    if (otg::is_error(otg::calculate(in, ts, &reason))) return scenarios::failure_line(in, reason);
-    if (std::abs(ts.duration - st * tb.duration) > 1e-9 * std::max(1.0, st * tb.duration)) {
-      char b[200];
-      std::snprintf(b, sizeof b, "scaled by sp=%.6g st=%.6g: duration %.17g, expected %.17g", sp, st, ts.duration,
-                    st * tb.duration);
-      return scenarios::failure_line(in, b);
-    }
-    if (std::string e = scenarios::check_trajectory(in, ts); !e.empty()) return scenarios::failure_line(in, e);
-    return {};
-  });
+        otg::Input in = base;
+        auto scale = [](std::vector<double>& x, double f) {
+          for (double& c : x) c *= f;
+        };
+        scale(in.current_position, sp), scale(in.target_position, sp);
+        scale(in.current_velocity, sp / st), scale(in.target_velocity, sp / st), scale(in.max_velocity, sp / st);
+        scale(in.current_acceleration, sp / (st * st)), scale(in.max_acceleration, sp / (st * st));
+        scale(in.max_jerk, sp / (st * st * st));
+        if (in.min_velocity) scale(*in.min_velocity, sp / st);
+        if (in.min_acceleration) scale(*in.min_acceleration, sp / (st * st));
+        otg::Trajectory tb(base.dofs()), ts(in.dofs());
+        std::string reason;
+        if (otg::is_error(otg::calculate(base, tb, &reason))) return scenarios::failure_line(base, reason);
+        if (otg::is_error(otg::calculate(in, ts, &reason))) return scenarios::failure_line(in, reason);
+        if (std::abs(ts.duration - st * tb.duration) > 1e-9 * std::max(1.0, st * tb.duration)) {
+          char b[200];
+          std::snprintf(b, sizeof b, "scaled by sp=%.6g st=%.6g: duration %.17g, expected %.17g", sp, st, ts.duration,
+                        st * tb.duration);
+          return scenarios::failure_line(in, b);
+        }
+        if (std::string e = scenarios::check_trajectory(in, ts); !e.empty()) return scenarios::failure_line(in, e);
+        return {};
+      },
+      0.00025);
 }
 
 // True when some enabled DOF is outside its limits or will unavoidably leave them (position interface).

@@ -102,15 +102,13 @@ TEST(OtgSeedExamples, Eqn4_49_VariantB) {
   const otg::Profile& p = t.profiles[0];
   ASSERT_GT(p.count, 0u);
   EXPECT_NEAR(p.segments[0].jerk, 0.9, 1e-12) << "the acceleration must return at full jerk";
-  const double at_plus_amax = time_where(p, [](const otg::State& s, double j) {
-    return j == 0 && std::abs(s.acceleration - 0.3) < 1e-9;
-  });
+  const double at_plus_amax =
+      time_where(p, [](const otg::State& s, double j) { return j == 0 && std::abs(s.acceleration - 0.3) < 1e-9; });
   const double cruise = time_where(p, [](const otg::State& s, double j) {
     return j == 0 && std::abs(s.acceleration) < 1e-9 && std::abs(s.velocity - 0.3) < 1e-9;
   });
-  const double at_minus_amax = time_where(p, [](const otg::State& s, double j) {
-    return j == 0 && std::abs(s.acceleration + 0.3) < 1e-9;
-  });
+  const double at_minus_amax =
+      time_where(p, [](const otg::State& s, double j) { return j == 0 && std::abs(s.acceleration + 0.3) < 1e-9; });
   EXPECT_GT(at_plus_amax, 0.0) << "PosTrap: a plateau at +A_max";
   EXPECT_GT(cruise, 0.0) << "Zero: a cruise at +V_max";
   EXPECT_GT(at_minus_amax, 0.0) << "NegTrap: a plateau at -A_max";
@@ -180,11 +178,14 @@ TEST(OtgSeedExamples, Eqn8_1_FourDofs) {
   EXPECT_EQ(t.min_durations[2], t.duration);
   for (std::size_t i : {0u, 1u, 3u}) EXPECT_LT(t.min_durations[i], t.duration);
   const otg::Profile& p = t.profiles[2];
-  EXPECT_GT(time_where(p, [](const otg::State& s, double j) { return j == 0 && std::abs(s.acceleration + 0.1) < 1e-9; }), 0.0)
+  EXPECT_GT(
+      time_where(p, [](const otg::State& s, double j) { return j == 0 && std::abs(s.acceleration + 0.1) < 1e-9; }), 0.0)
       << "NegTrap: a plateau at -A_max";
-  EXPECT_GT(time_where(p, [](const otg::State& s, double j) {
-              return j == 0 && std::abs(s.acceleration) < 1e-9 && std::abs(s.velocity + 0.15) < 1e-9;
-            }), 0.0)
+  EXPECT_GT(time_where(p,
+                       [](const otg::State& s, double j) {
+                         return j == 0 && std::abs(s.acceleration) < 1e-9 && std::abs(s.velocity + 0.15) < 1e-9;
+                       }),
+            0.0)
       << "Zero: a cruise at -V_max";
   const std::vector<otg::Segment> m = merged(p);
   ASSERT_GE(m.size(), 2u);
@@ -207,7 +208,7 @@ TEST(OtgSeedExamples, Eqn8_1_FourDofs) {
 struct SwitchRun {
   std::vector<double> finish_times;            // s, when each target was reached
   std::vector<std::vector<double>> positions;  // per cycle
-  std::vector<double> sync_minus_dof0;  // duration - min_durations[0] per calculation
+  std::vector<double> sync_minus_dof0;         // duration - min_durations[0] per calculation
   double position0_at_first_switch = 0;
   std::string failure;
 };
@@ -327,7 +328,9 @@ TEST(OtgSeedExamples, Eqn8_4_to_8_6_TimeVersusPhase) {
   for (std::size_t k = 0; k < runs[0].positions.size(); ++k) {
     EXPECT_NEAR(runs[0].positions[k][0], runs[1].positions[k][0], 1e-9) << "DOF 0 differs at cycle " << k;
     // Distance from the line through (0.1, 0.1) along (3, 1).
-    auto off = [](const std::vector<double>& p) { return std::abs((p[0] - 0.1) * 1 - (p[1] - 0.1) * 3) / std::sqrt(10.0); };
+    auto off = [](const std::vector<double>& p) {
+      return std::abs((p[0] - 0.1) * 1 - (p[1] - 0.1) * 3) / std::sqrt(10.0);
+    };
     deviation_time = std::max(deviation_time, off(runs[0].positions[k]));
     deviation_phase = std::max(deviation_phase, off(runs[1].positions[k]));
   }
