@@ -178,7 +178,11 @@ std::string run_with_switch(const otg::Input& start, const otg::Input& next, dou
   bool switched = false;
   long long cycles_after = 0, expected_after = -1;
   double new_duration = 0;
+  // A switch may lead to a motion of hours at a 1 ms cycle: step at most kMaxCyclesAfter cycles of
+  // it (continuity, no spurious recalculation); finishing on time is then the feedback test's part.
+  constexpr long long kMaxCyclesAfter = 20000;
   for (long long k = 1; k <= switch_cycle || cycles_after <= expected_after + 2; ++k) {
+    if (switched && cycles_after >= kMaxCyclesAfter) return {};
     if (k == switch_cycle) {
       otg::Input s = next;
       s.current_position = in.current_position;
@@ -246,7 +250,7 @@ TEST(OtgGenerator, TargetSwitchMidMotion) {
                          : scenarios::failure_line(a, fmt("switch at cycle %.0f, dt %.17g: ", at, dt) + e +
                                                           "\nswitch to " + scenarios::otg_input_line(b));
       },
-      0.168);
+      0.001);
 }
 
 TEST(OtgGenerator, LimitChangeMidMotion) {
