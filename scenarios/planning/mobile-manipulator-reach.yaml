@@ -20,7 +20,7 @@ goal:
              arm_elbow: 0.8, arm_wrist_roll: 0.0, arm_wrist_bend: 0.6, arm_flange_roll: 0.0}
 planner:
   name: RRTConnect
-  time_budget: 1.0                   # s
+  time_budget: 5.0                   # s (wall clock; typically 0.3 s, stops at the first solution)
   seed: 1
   # m; the room. Joints not listed sample within their joint limits (the arm); base_yaw is continuous.
   bounds: {base_x: [0.0, 10.0], base_y: [0.0, 8.0]}
