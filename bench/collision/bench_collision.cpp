@@ -16,7 +16,7 @@
 
 #include <benchmark/benchmark.h>
 
-#include "latency.hpp"
+#include "support/latency.hpp"
 #include "reflexplan/collision/collision_world.hpp"
 
 using namespace reflexplan::collision;

@@ -3,7 +3,7 @@
 
 #include <benchmark/benchmark.h>
 
-#include "latency.hpp"
+#include "support/latency.hpp"
 #include "reflexplan/maps/sensors.hpp"
 #include "reflexplan/maps/shared_map.hpp"
 

@@ -417,13 +417,13 @@ struct VelocityChange {
   double duration() const { return t1 + t2 + t3; }
 };
 
-VelocityChange velocity_change(double v, double a, double vt, const DofLimits& l) {
+VelocityChange velocity_change(double v, double a, double vt, const DofLimits& l, double snap = 1e-14) {
   const double J = l.jerk;
   const double v_natural = v + a * std::abs(a) / (2.0 * J);  // velocity when a is brought to 0 at once
   VelocityChange c{};
   // At vt = v_natural the durations depend on the square root of the difference: snap a difference
   // at the level of rounding to the single arc that brings a to zero.
-  if (std::abs(vt - v_natural) <= 1e-14 * (std::abs(v) + std::abs(vt) + a * a / J)) {
+  if (std::abs(vt - v_natural) <= snap * (std::abs(v) + std::abs(vt) + a * a / J)) {
     c = {0.0, 0.0, std::abs(a) / J, a > 0 ? J : -J, 0.0, a > 0 ? -J : J};
     return c;
   }
@@ -526,8 +526,11 @@ State brake(const State& s0, const DofLimits& l, Profile& p, bool velocity_limit
   if (a > l.amax) return acceleration_brake(+1.0);
   if (a < l.amin) return acceleration_brake(-1.0);
   if (!velocity_limits) return s0;
-  const bool over = v > l.vmax || (a > 0 && v_zero > l.vmax);
-  const bool under = v < l.vmin || (a < 0 && v_zero < l.vmin);
+  // A state whose acceleration runs out exactly on a velocity limit (a point of a time-optimal
+  // profile, e.g. fed back from the previous cycle) must not brake because of rounding in v_zero.
+  const double slack = 1e-12 * (std::abs(v) + a * a / (2.0 * J));
+  const bool over = v > l.vmax || (a > 0 && v_zero > l.vmax + slack);
+  const bool under = v < l.vmin || (a < 0 && v_zero < l.vmin - slack);
   // When both hold (above vmax but heading below vmin), the downward violation is the one to fight:
   // the velocity comes back below vmax by itself.
   if (under && (a < 0 || !over)) return velocity_brake(s0, -1.0);
@@ -1176,7 +1179,11 @@ bool fixed_time_position(const State& start, double pf, double vf, const DofLimi
 bool time_optimal_velocity(const State& start, double vf, const DofLimits& l, Profile& profile) {
   profile.reset(start);
   const State s = brake(start, l, profile, false);
-  push(profile, velocity_change(s.velocity, s.acceleration, vf, l), vf);
+  // The position is free, so a wider snap costs nothing but an end velocity off by 1e-12 of the
+  // motion's scale, and it keeps a state fed back from a long motion (whose velocity carries the
+  // rounding of the larger velocities it passed) on the single final arc instead of a sqrt-sized
+  // detour.
+  push(profile, velocity_change(s.velocity, s.acceleration, vf, l, 1e-12), vf);
   return true;
 }
 
@@ -1191,8 +1198,9 @@ bool fixed_time_velocity(const State& start, double vf, const DofLimits& l, doub
   auto build = [&](double ap, Profile* out) -> double {
     const double t1 = std::abs(ap - s.acceleration) / J;
     const double t3 = std::abs(ap) / J;
-    const double t2 = Tm - t1 - t3;
-    if (t2 < 0.0) return kNaN;
+    double t2 = Tm - t1 - t3;
+    if (t2 < -1e-12 * Tm) return kNaN;  // rounding at the domain's ends gives a plateau of -ulps
+    t2 = std::max(t2, 0.0);
     const double j1 = ap >= s.acceleration ? J : -J;
     const double j3 = ap >= 0.0 ? -J : J;
     const State e = integrate(integrate(integrate(s, j1, t1), 0.0, t2), j3, t3);
@@ -1206,7 +1214,12 @@ bool fixed_time_velocity(const State& start, double vf, const DofLimits& l, doub
   };
   double roots[kMaxRoots];
   auto residual = [&](double ap) { return build(ap, nullptr); };
-  const int n = find_roots(residual, l.amin, l.amax, roots);
+  // The peaks with t2 >= 0: |ap - a0| + |ap| <= J Tm (for a short Tm a sliver of [amin, amax] that
+  // a grid over the whole range would miss).
+  const double lo = std::max(l.amin, 0.5 * (s.acceleration - J * Tm));
+  const double hi = std::min(l.amax, 0.5 * (s.acceleration + J * Tm));
+  if (!(lo <= hi)) return false;
+  const int n = find_roots(residual, lo, hi, roots);
   // Prefer the smallest peak magnitude: the gentlest motion of that duration.
   int best = -1;
   for (int r = 0; r < n; ++r) {

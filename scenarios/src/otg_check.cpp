@@ -170,7 +170,7 @@ std::string check_trajectory(const otg::Input& in, const otg::Trajectory& traj, 
   std::vector<std::vector<Point>> points(n);
   std::vector<LD> totals(n, 0);
   // Per DOF, the rounding floor of the segment representation (see "Target reached").
-  std::vector<double> p_floors(n, 0.0), v_floors(n, 0.0);
+  std::vector<double> p_floors(n, 0.0), v_floors(n, 0.0), v_maxima(n, 0.0), a_maxima(n, 0.0);
 
   // Phase synchronization moves along one line with the tightest of the DOFs' jerk limits scaled
   // to the line, so a DOF brakes an out-of-limit state with that jerk, not its own: the Variant B
@@ -257,6 +257,8 @@ std::string check_trajectory(const otg::Input& in, const otg::Trajectory& traj, 
     const double v_floor = 4 * kEps * static_cast<double>(v_max + a_max * T_end);
     p_floors[i] = p_floor;
     v_floors[i] = v_floor;
+    v_maxima[i] = static_cast<double>(v_max);
+    a_maxima[i] = static_cast<double>(a_max);
     const double pe = static_cast<double>(s.p), ve = static_cast<double>(s.v), ae = static_cast<double>(s.a);
     if (!velocity_interface &&
         std::abs(pe - in.target_position[i]) > o.position_tolerance * scale(in.target_position[i]) + p_floor) {
@@ -369,7 +371,15 @@ std::string check_trajectory(const otg::Input& in, const otg::Trajectory& traj, 
       const LState e = advance(s, jerk, std::max<LD>(0, t - elapsed));
       const double ep = static_cast<double>(e.p), ev = static_cast<double>(e.v), ea = static_cast<double>(e.a);
       const double tol = o.evaluation_tolerance * std::max(1.0, t);
-      if (std::abs(p[i] - ep) > tol * scale(ep) + p_floors[i] || std::abs(v[i] - ev) > tol * scale(ev) + v_floors[i] ||
+      // Past the profile's end the segments' own rounding (an end acceleration of an ulp) keeps
+      // acting in the integration while at_time holds the exact end state: the floor grows with t.
+      double p_floor = p_floors[i], v_floor = v_floors[i];
+      if (t > static_cast<double>(totals[i])) {
+        constexpr double kEps = std::numeric_limits<double>::epsilon();
+        p_floor += 4 * kEps * (v_maxima[i] * t + a_maxima[i] * t * t / 2);
+        v_floor += 4 * kEps * a_maxima[i] * t;
+      }
+      if (std::abs(p[i] - ep) > tol * scale(ep) + p_floor || std::abs(v[i] - ev) > tol * scale(ev) + v_floor ||
           std::abs(a[i] - ea) > tol * scale(ea)) {
         return fmt("at_time(%.17g) DOF %zu gives (%.17g, %.17g, %.17g), the segments give (%.17g, %.17g, %.17g)", t, i,
                    p[i], v[i], a[i], ep, ev, ea);

@@ -9,7 +9,7 @@
 
 #include "reflexplan/maps/occupancy_map.hpp"
 #include "reflexplan/maps/shared_map.hpp"
-#include "seed.hpp"
+#include "support/seed.hpp"
 #include "world_fixtures.hpp"
 
 using namespace reflexplan::collision;

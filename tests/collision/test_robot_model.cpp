@@ -8,7 +8,7 @@
 
 #include "reflexplan/collision/package_resolver.hpp"
 #include "reflexplan/collision/robot_model.hpp"
-#include "seed.hpp"
+#include "support/seed.hpp"
 
 using namespace reflexplan::collision;
 namespace fs = std::filesystem;

@@ -3,7 +3,7 @@
 
 #include <gtest/gtest.h>
 
-#include "seed.hpp"
+#include "support/seed.hpp"
 #include "world_fixtures.hpp"
 
 using namespace reflexplan::collision;

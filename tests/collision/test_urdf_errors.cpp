@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "reflexplan/collision/robot_model.hpp"
-#include "seed.hpp"
+#include "support/seed.hpp"
 
 using namespace reflexplan::collision;
 namespace fs = std::filesystem;

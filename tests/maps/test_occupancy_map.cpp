@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "reflexplan/maps/occupancy_map.hpp"
-#include "seed.hpp"
+#include "support/seed.hpp"
 
 using namespace reflexplan::maps;
 namespace fs = std::filesystem;

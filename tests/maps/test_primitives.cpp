@@ -4,7 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "reflexplan/maps/primitives.hpp"
-#include "seed.hpp"
+#include "support/seed.hpp"
 
 using namespace reflexplan::maps;
 

@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "reflexplan/maps/sensors.hpp"
-#include "seed.hpp"
+#include "support/seed.hpp"
 
 using namespace reflexplan::maps;
 

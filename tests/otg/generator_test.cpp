@@ -112,7 +112,7 @@ TEST(OtgGenerator, FeedbackReproducesTrajectoryWithoutDrift) {
         }
         return {};
       },
-      0.00034);
+      0.0);
 }
 
 // Memorylessness in the generator's use: recalculating from the fed-back state every cycle
@@ -166,7 +166,7 @@ TEST(OtgGenerator, RecalculationEveryCycleDoesNotDrift) {
         }
         return {};
       },
-      0.168);
+      0.11);
 }
 
 // Runs the generator from `in`; at cycle `switch_cycle` replaces the target (and/or limits) by
@@ -250,7 +250,7 @@ TEST(OtgGenerator, TargetSwitchMidMotion) {
                          : scenarios::failure_line(a, fmt("switch at cycle %.0f, dt %.17g: ", at, dt) + e +
                                                           "\nswitch to " + scenarios::otg_input_line(b));
       },
-      0.001);
+      0.0);
 }
 
 TEST(OtgGenerator, LimitChangeMidMotion) {
@@ -278,7 +278,7 @@ TEST(OtgGenerator, LimitChangeMidMotion) {
     return e.empty() ? e
                      : scenarios::failure_line(a, fmt("limit change at cycle %.0f, dt %.17g: ", at, dt) + e +
                                                       "\nnew limits " + scenarios::otg_input_line(b));
-  }, 0.002);
+  }, 0.00034);
 }
 
 }  // namespace

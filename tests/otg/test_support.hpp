@@ -1,6 +1,6 @@
 #pragma once
-// Shared helpers of the OTG test executables: the seed (fixed default, REFLEXPLAN_SEED overrides),
-// the problem-count scale (REFLEXPLAN_PROPERTY_SCALE) and a runner that reports failures with the
+// Shared helpers of the OTG test executables: the seed (fixed default, REFLEXPLAN_TEST_SEED overrides, see
+// support/seed.hpp), the problem-count scale (REFLEXPLAN_PROPERTY_SCALE) and a runner that reports failures with the
 // seed, the problem index and the problem's JSON line.
 
 #include <gtest/gtest.h>
@@ -16,12 +16,12 @@
 #include "reflexplan/scenarios/otg_json.hpp"
 #include "reflexplan/scenarios/otg_property.hpp"
 #include "reflexplan/scenarios/otg_random.hpp"
+#include "support/seed.hpp"
 
 namespace reflexplan::testing {
 
 inline std::uint64_t test_seed() {
-  if (const char* s = std::getenv("REFLEXPLAN_SEED")) return std::strtoull(s, nullptr, 0);
-  return 20240611;
+  return test::test_seed(20240611);
 }
 
 /// Number of problems for a test: `base` times REFLEXPLAN_PROPERTY_SCALE (default 1).
@@ -48,12 +48,12 @@ inline void run_problems(const char* name, std::uint64_t stream, std::uint64_t c
     scenarios::Random random(scenarios::problem_seed(seed ^ (stream * 0x9e3779b97f4a7c15ULL), i));
     const std::string failure = check(i, random);
     if (!failure.empty() && ++failures <= 10) {
-      shown.push_back(std::string(name) + ": REFLEXPLAN_SEED=" + std::to_string(seed) + " problem " +
+      shown.push_back(std::string(name) + ": REFLEXPLAN_TEST_SEED=" + std::to_string(seed) + " problem " +
                       std::to_string(i) + ":\n" + failure);
     }
   }
   std::cout << name << ": " << failures << " of " << count << " problems failed (known: at most " << budget
-            << "; REFLEXPLAN_SEED=" << seed << " reproduces them)\n";
+            << "; REFLEXPLAN_TEST_SEED=" << seed << " reproduces them)\n";
   for (const std::string& s : shown) {
     if (failures > budget) {
       ADD_FAILURE() << s;
@@ -62,7 +62,7 @@ inline void run_problems(const char* name, std::uint64_t stream, std::uint64_t c
     }
   }
   EXPECT_LE(failures, budget) << name << ": " << failures << " of " << count
-                              << " problems failed (REFLEXPLAN_SEED=" << seed << " reproduces them)";
+                              << " problems failed (REFLEXPLAN_TEST_SEED=" << seed << " reproduces them)";
 }
 
 }  // namespace reflexplan::testing

@@ -14,7 +14,13 @@ inline std::uint64_t test_seed(std::uint64_t fallback) {
   return fallback;
 }
 
-inline int scaled(int fast, int long_run) { return REFLEXPLAN_LONG_TESTS ? long_run : fast; }
+#ifndef REFLEXPLAN_LONG_TESTS
+#define REFLEXPLAN_LONG_TESTS 0
+#endif
+/// `fast` in the CI build, `long_run` in the executables built with REFLEXPLAN_LONG_TESTS=1.
+inline int scaled(int fast, int long_run) {
+  return REFLEXPLAN_LONG_TESTS ? long_run : fast;
+}
 
 }  // namespace reflexplan::test
 
