@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <numbers>
+#include <ostream>
 #include <string>
 
 #include "reflexplan/planner/execution.hpp"
@@ -28,6 +29,11 @@ struct Shipped {
   scenarios::MapSection::Source map;
   std::size_t obstacles;
 };
+
+// Test names show the file, not the bytes of the parameter.
+void PrintTo(const Shipped& s, std::ostream* os) {
+  *os << s.file;
+}
 
 class ShippedScenario : public ::testing::TestWithParam<Shipped> {};
 
