@@ -103,6 +103,7 @@ int run_plan(const PlanArgs& args) {
     PlotOptions po;
     po.title = scenario.name + ": executed trajectory (" + options.planner + ", seed " + std::to_string(options.seed) +
                "), milestones as vertical lines";
+    po.labels = outcome.plan.joint_names;
     write_svg(out, samples, po);
     out.close();
     if (!out) {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <ostream>
+#include <string>
 
 namespace reflexplan::scenarios {
 
@@ -71,7 +72,32 @@ void write_csv(std::ostream& out, const Samples& s) {
 
 namespace {
 
-const char* kColors[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#17becf"};
+const char* kColors[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd",
+                         "#8c564b", "#e377c2", "#17becf", "#bcbd22", "#7f7f7f"};
+
+// Text for SVG elements (titles and labels may come from user files).
+std::string xml_escaped(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
 
 struct Axis {
   double lo, hi;
@@ -110,14 +136,17 @@ std::string label(double v) {
 }  // namespace
 
 void write_svg(std::ostream& out, const Samples& s, const PlotOptions& o) {
-  const double left = 90, right = 110, top = o.title.empty() ? 20 : 44, gap = 34, bottom = 46;
+  std::size_t longest_label = 6;  // "limits", "DOF 10"
+  for (const auto& l : o.labels) longest_label = std::max(longest_label, l.size());
+  const double left = 90, right = std::max(110.0, 56.0 + 7.0 * static_cast<double>(longest_label));
+  const double top = o.title.empty() ? 20 : 44, gap = 34, bottom = 46;
   const double plot_w = o.width - left - right;
   const double height = top + 4 * o.panel_height + 3 * gap + bottom;
   out << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << o.width << "\" height=\"" << height
       << "\" viewBox=\"0 0 " << o.width << ' ' << height << "\" font-family=\"sans-serif\" font-size=\"12\">\n";
   out << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
   if (!o.title.empty()) {
-    out << "<text x=\"" << o.width / 2 << "\" y=\"26\" text-anchor=\"middle\" font-size=\"15\">" << o.title
+    out << "<text x=\"" << o.width / 2 << "\" y=\"26\" text-anchor=\"middle\" font-size=\"15\">" << xml_escaped(o.title)
         << "</text>\n";
   }
   if (s.size() == 0) {
@@ -237,7 +266,8 @@ void write_svg(std::ostream& out, const Samples& s, const PlotOptions& o) {
     const char* color = kColors[i % (sizeof kColors / sizeof *kColors)];
     out << "<line x1=\"" << o.width - right + 14 << "\" x2=\"" << o.width - right + 40 << "\" y1=\"" << y << "\" y2=\""
         << y << "\" stroke=\"" << color << "\" stroke-width=\"2\"/><text x=\"" << o.width - right + 46 << "\" y=\""
-        << y + 4 << "\">DOF " << i << "</text>\n";
+        << y + 4 << "\">" << (i < o.labels.size() ? xml_escaped(o.labels[i]) : "DOF " + std::to_string(i))
+        << "</text>\n";
   }
   const double y = top + 14 + 18 * static_cast<double>(s.dofs());
   out << "<line x1=\"" << o.width - right + 14 << "\" x2=\"" << o.width - right + 40 << "\" y1=\"" << y << "\" y2=\""

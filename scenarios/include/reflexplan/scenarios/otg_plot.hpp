@@ -24,7 +24,7 @@ struct Samples {
   /// are taken from `limits`.
   void add(double t, const double* p, const double* v, const double* a, const double* j, const otg::Input& limits);
 
-  std::vector<double> time;                                       ///< s
+  std::vector<double> time;                                                 ///< s
   std::vector<std::vector<double>> position, velocity, acceleration, jerk;  ///< [dof][sample]
   std::vector<std::vector<double>> max_velocity, min_velocity, max_acceleration, min_acceleration, max_jerk;
   std::vector<double> events;  ///< instants (s) of target switches, drawn as vertical lines
@@ -38,6 +38,8 @@ void write_csv(std::ostream& out, const Samples& samples);
 
 struct PlotOptions {
   std::string title;
+  /// Legend label per DOF (e.g. joint names); empty: "DOF i".
+  std::vector<std::string> labels;
   double width = 960;         ///< px
   double panel_height = 200;  ///< px per panel
 };
