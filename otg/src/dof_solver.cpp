@@ -22,6 +22,7 @@ namespace reflexplan::otg::detail {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kEps = std::numeric_limits<double>::epsilon();
 
 // ---------------------------------------------------------------------------------------------
 // Tolerances. Limits are checked to 1e-9 relative, final states as the issue demands.
@@ -568,9 +569,13 @@ bool tail_down_up(double v, double a, double vf, const DofLimits& l, double& t_d
   const double u = -std::sqrt(u2);
   if (u < l.amin - limit_tolerance(l.amin)) return false;
   t_down = (a - u) / J;
-  t_up = -u / J;
-  // On the boundary where the tail is a single +J arc, t_down is zero up to rounding.
-  if (t_down < 0.0 && t_down >= -1e-12 * (std::abs(a) + std::abs(u)) / J) t_down = 0.0;
+  // On the boundary where the tail is a single +J arc, t_down is zero up to rounding: that of a
+  // and u, and that of v - vf, which cancels when both are large (|δu| ≈ J·eps·(|v| + |vf|)/|u|).
+  const double rounding = 1e-12 * (std::abs(a) + std::abs(u)) +
+                          8.0 * kEps * J * (std::abs(v) + std::abs(vf)) / std::max(std::abs(u), 1e-300);
+  if (t_down < 0.0 && t_down >= -rounding / J) t_down = 0.0;
+  // From the acceleration actually reached (not from the rounded u), so that it ends at zero.
+  t_up = std::max(0.0, t_down - a / J);
   return t_down >= 0.0;
 }
 
@@ -798,6 +803,66 @@ double family_cruise(const Step2Context& c, double vc, Profile* out) {
     push(*out, second, c.vf);
   }
   return e.position - c.pf;
+}
+
+// The cruise velocities with a cruise of non-negative duration: D(vc) <= T, D = the durations of
+// both velocity changes. Each change's duration is concave in vc on either side of its zero-time
+// point (v_natural, resp. vf), so D is concave on the pieces between those breakpoints and
+// {D <= T} is, per piece, a neighbourhood of each feasible end: a golden-section search for the
+// piece's maximum and a bisection on each monotone side find it. For short durations this is a
+// sliver of [vmin, vmax] that the root-finding grid over the whole range steps over.
+Domain cruise_domain(const Step2Context& c) {
+  auto D = [&](double vc) {
+    return velocity_change(c.s.velocity, c.s.acceleration, vc, c.l).duration() +
+           velocity_change(vc, 0.0, c.vf, c.l).duration();
+  };
+  const double J = c.l.jerk, a = c.s.acceleration;
+  const double vn = std::clamp(c.s.velocity + a * std::abs(a) / (2.0 * J), c.l.vmin, c.l.vmax);
+  const double vf = std::clamp(c.vf, c.l.vmin, c.l.vmax);
+  const double b[4] = {c.l.vmin, std::min(vn, vf), std::max(vn, vf), c.l.vmax};
+  Domain out;
+  auto add = [&](double lo, double hi) {
+    if (out.count > 0 && out.parts[out.count - 1].end >= lo) {
+      out.parts[out.count - 1].end = std::max(out.parts[out.count - 1].end, hi);
+    } else if (out.count < 4) {
+      out.parts[out.count++] = {lo, hi};
+    }
+  };
+  // The crossing of D = T between x_in (D <= T) and x_out (D > T), on the feasible side.
+  auto crossing = [&](double x_in, double x_out) {
+    for (int it = 0; it < 100; ++it) {
+      const double m = 0.5 * (x_in + x_out);
+      if (m == x_in || m == x_out) break;
+      (D(m) <= c.T ? x_in : x_out) = m;
+    }
+    return x_in;
+  };
+  for (int k = 0; k < 3; ++k) {
+    const double p = b[k], q = b[k + 1];
+    if (!(q > p)) continue;
+    const bool p_in = D(p) <= c.T, q_in = D(q) <= c.T;
+    if (!p_in && !q_in) continue;  // concave: the interior is above min(D(p), D(q)) > T
+    // Golden-section search for the maximum of the concave D on [p, q].
+    double lo = p, hi = q;
+    constexpr double kInvPhi = 0.6180339887498949;
+    double x1 = hi - kInvPhi * (hi - lo), x2 = lo + kInvPhi * (hi - lo);
+    double f1 = D(x1), f2 = D(x2);
+    for (int it = 0; it < 80 && hi - lo > 1e-13 * (std::abs(lo) + std::abs(hi)); ++it) {
+      if (f1 < f2) {
+        lo = x1, x1 = x2, f1 = f2, x2 = lo + kInvPhi * (hi - lo), f2 = D(x2);
+      } else {
+        hi = x2, x2 = x1, f2 = f1, x1 = hi - kInvPhi * (hi - lo), f1 = D(x1);
+      }
+    }
+    const double m = 0.5 * (lo + hi);
+    if (D(m) <= c.T) {
+      add(p, q);
+      continue;
+    }
+    if (p_in) add(p, crossing(p, m));
+    if (q_in) add(crossing(q, m), q);
+  }
+  return out;
 }
 
 // Four arcs +J x, -J y, +J z, -J w with x + y + z + w = T and zero final acceleration; the split
@@ -1116,12 +1181,16 @@ bool fixed_time_position(const State& start, double pf, double vf, const DofLimi
     // Cruise family over the velocity range (one direction suffices; it spans both signs).
     if (d > 0) {
       auto residual = [&](double vc) { return family_cruise(c, vc, nullptr); };
-      const int n = find_roots(residual, c.l.vmin, c.l.vmax, roots);
-      for (int r = 0; r < n; ++r) {
-        Profile m;
-        m.reset(c.s);
-        if (std::isnan(family_cruise(c, roots[r], &m))) continue;
-        if (consider(m, d)) return true;
+      for (int pass = 0; pass < 2; ++pass) {
+        // First the whole velocity range (cheap, usually enough), then the exact feasible set.
+        const int n =
+            pass == 0 ? find_roots(residual, c.l.vmin, c.l.vmax, roots) : find_roots(residual, cruise_domain(c), roots);
+        for (int r = 0; r < n; ++r) {
+          Profile m;
+          m.reset(c.s);
+          if (std::isnan(family_cruise(c, roots[r], &m))) continue;
+          if (consider(m, d)) return true;
+        }
       }
     }
     const double x_max = std::max(0.0, std::min(Tm, (c.l.amax - c.s.acceleration) / c.l.jerk));

@@ -119,7 +119,8 @@ TEST(OtgGenerator, FeedbackReproducesTrajectoryWithoutDrift) {
 // reproduces the first trajectory to 1e-9 and the finish instant does not drift.
 TEST(OtgGenerator, RecalculationEveryCycleDoesNotDrift) {
   run_problems(
-      "recalculate-every-cycle", 12, problem_count(400), [](std::uint64_t i, scenarios::Random& r) -> std::string {
+      "recalculate-every-cycle", 12, problem_count(400),
+      [](std::uint64_t i, scenarios::Random& r) -> std::string {
         scenarios::RandomOptions options = scenarios::RandomOptions::all();
         options.p_minimum_duration = 0;  // a minimum duration is relative to each calculation
         options.p_none = 0;              // unsynchronized DOFs that finish early leave their targets
@@ -166,7 +167,7 @@ TEST(OtgGenerator, RecalculationEveryCycleDoesNotDrift) {
         }
         return {};
       },
-      0.11);
+      0.095);
 }
 
 // Runs the generator from `in`; at cycle `switch_cycle` replaces the target (and/or limits) by
@@ -254,31 +255,34 @@ TEST(OtgGenerator, TargetSwitchMidMotion) {
 }
 
 TEST(OtgGenerator, LimitChangeMidMotion) {
-  run_problems("limit-change", 14, problem_count(3000), [](std::uint64_t i, scenarios::Random& r) -> std::string {
-    scenarios::RandomOptions options = scenarios::RandomOptions::all();
-    options.p_minimum_duration = 0;
-    otg::Input a = scenarios::random_problem(family_of(i), r, options);
-    otg::Input b = a;
-    // New limits, often below the current velocity or acceleration (Variant B from the switch on).
-    for (std::size_t d = 0; d < b.dofs(); ++d) {
-      b.max_velocity[d] *= r.uniform(0.2, 2.0);
-      b.max_acceleration[d] *= r.uniform(0.2, 2.0);
-      b.max_jerk[d] *= r.uniform(0.2, 2.0);
-      if (b.min_velocity) (*b.min_velocity)[d] *= r.uniform(0.2, 2.0);
-      if (b.min_acceleration) (*b.min_acceleration)[d] *= r.uniform(0.2, 2.0);
-      b.target_velocity[d] = std::clamp(b.target_velocity[d], b.min_velocity_of(d), b.max_velocity[d]);
-    }
-    otg::Trajectory t(a.dofs());
-    std::string reason;
-    if (otg::is_error(otg::calculate(a, t, &reason))) return scenarios::failure_line(a, reason);
-    if (!std::isfinite(t.duration)) return scenarios::failure_line(a, "duration not finite");
-    const double dt = cycle_for(t.duration, 300);
-    const long long at = 1 + static_cast<long long>(r.uniform() * std::max(1.0, t.duration / dt));
-    const std::string e = run_with_switch(a, b, dt, at);
-    return e.empty() ? e
-                     : scenarios::failure_line(a, fmt("limit change at cycle %.0f, dt %.17g: ", at, dt) + e +
-                                                      "\nnew limits " + scenarios::otg_input_line(b));
-  }, 0.00034);
+  run_problems(
+      "limit-change", 14, problem_count(3000),
+      [](std::uint64_t i, scenarios::Random& r) -> std::string {
+        scenarios::RandomOptions options = scenarios::RandomOptions::all();
+        options.p_minimum_duration = 0;
+        otg::Input a = scenarios::random_problem(family_of(i), r, options);
+        otg::Input b = a;
+        // New limits, often below the current velocity or acceleration (Variant B from the switch on).
+        for (std::size_t d = 0; d < b.dofs(); ++d) {
+          b.max_velocity[d] *= r.uniform(0.2, 2.0);
+          b.max_acceleration[d] *= r.uniform(0.2, 2.0);
+          b.max_jerk[d] *= r.uniform(0.2, 2.0);
+          if (b.min_velocity) (*b.min_velocity)[d] *= r.uniform(0.2, 2.0);
+          if (b.min_acceleration) (*b.min_acceleration)[d] *= r.uniform(0.2, 2.0);
+          b.target_velocity[d] = std::clamp(b.target_velocity[d], b.min_velocity_of(d), b.max_velocity[d]);
+        }
+        otg::Trajectory t(a.dofs());
+        std::string reason;
+        if (otg::is_error(otg::calculate(a, t, &reason))) return scenarios::failure_line(a, reason);
+        if (!std::isfinite(t.duration)) return scenarios::failure_line(a, "duration not finite");
+        const double dt = cycle_for(t.duration, 300);
+        const long long at = 1 + static_cast<long long>(r.uniform() * std::max(1.0, t.duration / dt));
+        const std::string e = run_with_switch(a, b, dt, at);
+        return e.empty() ? e
+                         : scenarios::failure_line(a, fmt("limit change at cycle %.0f, dt %.17g: ", at, dt) + e +
+                                                          "\nnew limits " + scenarios::otg_input_line(b));
+      },
+      0.0);
 }
 
 }  // namespace

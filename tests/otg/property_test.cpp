@@ -35,7 +35,7 @@ TEST(OtgProperty, RuckigFamilyAllOptions) {
       [](std::uint64_t, scenarios::Random& r) {
         return family_check(Family::ruckig, scenarios::RandomOptions::all(), {}, r);
       },
-      0.00237);
+      0.00144);
 }
 
 TEST(OtgProperty, BookFamilyAllOptions) {
@@ -44,7 +44,7 @@ TEST(OtgProperty, BookFamilyAllOptions) {
       [](std::uint64_t, scenarios::Random& r) {
         return family_check(Family::book, scenarios::RandomOptions::all(), {}, r);
       },
-      0.0005);
+      0.00017);
 }
 
 TEST(OtgProperty, EdgeFamilyAllOptions) {
@@ -53,7 +53,7 @@ TEST(OtgProperty, EdgeFamilyAllOptions) {
       [](std::uint64_t, scenarios::Random& r) {
         return family_check(Family::edge, scenarios::RandomOptions::all(), {}, r);
       },
-      0.00224);
+      0.0019);
 }
 
 // The families exactly as the issue describes them (time synchronization, position interface).
@@ -64,7 +64,7 @@ TEST(OtgProperty, FamiliesPlain) {
         const Family f = i % 3 == 0 ? Family::ruckig : i % 3 == 1 ? Family::book : Family::edge;
         return family_check(f, {}, {}, r);
       },
-      0.00159);
+      0.0005);
 }
 
 // Memorylessness: a fresh calculation from any state on the trajectory reproduces its rest.
@@ -79,7 +79,7 @@ TEST(OtgProperty, RecalculationReproducesTrajectory) {
         const Family f = i % 3 == 0 ? Family::ruckig : i % 3 == 1 ? Family::book : Family::edge;
         return family_check(f, scenarios::RandomOptions::all(), po, r);
       },
-      0.0195);
+      0.019);
 }
 
 // Rest-to-rest, symmetric limits: the textbook closed form of the time-optimal duration.
@@ -197,7 +197,7 @@ TEST(OtgProperty, ScaleInvarianceOverTheRange) {
         if (std::string e = scenarios::check_trajectory(in, ts); !e.empty()) return scenarios::failure_line(in, e);
         return {};
       },
-      0.000125);
+      0.0);
 }
 
 // True when some enabled DOF is outside its limits or will unavoidably leave them (position interface).
