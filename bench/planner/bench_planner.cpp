@@ -1,9 +1,16 @@
 // Planner benchmarks on the shipped scenes (tests/planner/scenes.hpp):
 //  - BM_Plan/<scene>: the whole Planner::plan (RRTConnect, seeds 1..N cycling), with counters for
-//    the median planning time (OMPL solve), simplification and parameterization.
+//    the median OMPL solve ("solve"), simplification incl. the certification of the final edges
+//    ("simplify"), their sum per plan ("planning" = what the docs call planning time: median and
+//    worst) and the parameterization (velocity optimization + validated OTG legs), plus the count
+//    of lazy-check fallbacks.
 //  - BM_VelocityVsStopAndGo/<scene>: on the same OMPL path per seed, the executed OTG duration with
 //    milestone velocity vectors divided by the stop-and-go duration (zero velocity at every
-//    milestone, phase synchronized). Counter "ratio" = mean over seeds, "ratio_worst" = largest.
+//    milestone, phase synchronized). Counters: "ratio" = optimized velocities (the default), mean
+//    over seeds, "ratio_worst" = largest; "ratio_heuristic" = the heuristic alone (optimize off);
+//    "bound" = mean of a lower bound on any execution through the same vertices (each DOF stops
+//    where its coordinate sequence reverses; the largest per-DOF sum of time-optimal rest-to-rest
+//    durations over its monotone runs) divided by stop-and-go.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -11,6 +18,7 @@
 #include <vector>
 
 #include "reflexplan/planner/planner.hpp"
+#include "duration_bound.hpp"
 #include "scenes.hpp"
 
 namespace {
@@ -35,9 +43,9 @@ double median(std::vector<double> v) {
 void BM_Plan(benchmark::State& state) {
   test::Scene s = make(static_cast<int>(state.range(0)));
   planner::Planner p(*s.world);
-  std::vector<double> plan_t, simp_t, par_t;
+  std::vector<double> plan_t, simp_t, total_t, par_t;
   std::uint32_t seed = 1;
-  std::size_t failures = 0;
+  std::size_t failures = 0, fallbacks = 0;
   for (auto _ : state) {
     planner::PlannerOptions o;
     o.seed = seed++;
@@ -50,13 +58,17 @@ void BM_Plan(benchmark::State& state) {
     }
     plan_t.push_back(out.plan.planning_time);
     simp_t.push_back(out.plan.simplification_time);
+    total_t.push_back(out.plan.planning_time + out.plan.simplification_time);
     par_t.push_back(out.plan.parameterization_time);
+    fallbacks += out.plan.lazy_retries > 0 ? 1 : 0;
   }
   state.SetLabel(s.name);
-  state.counters["planning_ms_median"] = 1e3 * median(plan_t);
-  state.counters["planning_ms_worst"] = plan_t.empty() ? 0.0 : 1e3 * *std::max_element(plan_t.begin(), plan_t.end());
+  state.counters["solve_ms_median"] = 1e3 * median(plan_t);
   state.counters["simplify_ms_median"] = 1e3 * median(simp_t);
+  state.counters["planning_ms_median"] = 1e3 * median(total_t);
+  state.counters["planning_ms_worst"] = total_t.empty() ? 0.0 : 1e3 * *std::max_element(total_t.begin(), total_t.end());
   state.counters["parameterize_ms_median"] = 1e3 * median(par_t);
+  state.counters["lazy_fallbacks"] = static_cast<double>(fallbacks);
   state.counters["failures"] = static_cast<double>(failures);
 }
 
@@ -64,9 +76,10 @@ void BM_VelocityVsStopAndGo(benchmark::State& state) {
   test::Scene s = make(static_cast<int>(state.range(0)));
   planner::Planner p(*s.world);
   const planner::Limits limits = planner::limits_from(s.model->limits());
-  planner::VelocityOptions stop;
+  planner::VelocityOptions stop, heuristic;
   stop.enabled = false;
-  std::vector<double> ratios;
+  heuristic.optimize = false;
+  std::vector<double> ratios, ratios_heuristic, bounds;
   std::uint32_t seed = 1;
   for (auto _ : state) {
     planner::PlannerOptions o;
@@ -76,15 +89,22 @@ void BM_VelocityVsStopAndGo(benchmark::State& state) {
     std::vector<std::vector<double>> path;
     if (!p.plan_path(s.start, s.goal, o, path).ok()) continue;
     const auto with = planner::parameterize(*s.world, {s.start, {}, {}}, path, limits);
+    const auto heur = planner::parameterize(*s.world, {s.start, {}, {}}, path, limits, heuristic);
     const auto without = planner::parameterize(*s.world, {s.start, {}, {}}, path, limits, stop);
-    if (!with.ok() || !without.ok()) continue;
+    if (!with.ok() || !heur.ok() || !without.ok()) continue;
     const double a = std::accumulate(with.leg_durations.begin(), with.leg_durations.end(), 0.0);
+    const double h = std::accumulate(heur.leg_durations.begin(), heur.leg_durations.end(), 0.0);
     const double b = std::accumulate(without.leg_durations.begin(), without.leg_durations.end(), 0.0);
     ratios.push_back(a / b);
+    ratios_heuristic.push_back(h / b);
+    bounds.push_back(test::duration_lower_bound(path, limits) / b);
   }
   state.SetLabel(s.name);
   state.counters["ratio"] = ratios.empty() ? 0.0 : std::accumulate(ratios.begin(), ratios.end(), 0.0) / ratios.size();
   state.counters["ratio_worst"] = ratios.empty() ? 0.0 : *std::max_element(ratios.begin(), ratios.end());
+  state.counters["ratio_heuristic"] =
+      ratios.empty() ? 0.0 : std::accumulate(ratios_heuristic.begin(), ratios_heuristic.end(), 0.0) / ratios.size();
+  state.counters["bound"] = ratios.empty() ? 0.0 : std::accumulate(bounds.begin(), bounds.end(), 0.0) / ratios.size();
   state.counters["paths"] = static_cast<double>(ratios.size());
 }
 

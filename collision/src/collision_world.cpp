@@ -1,6 +1,7 @@
 #include "reflexplan/collision/collision_world.hpp"
 
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <algorithm>
 #include <random>
@@ -62,31 +63,139 @@ DistanceAnswer distance(const Object& a, const Object& b) {
 
 // Calls f(centre, size) for every occupied leaf of `tree` whose cube overlaps [lo, hi]; stops
 // early when f returns true. Subtrees whose (max-of-children) occupancy is below the threshold are
-// skipped, so free and unknown space cost nothing.
-template <typename F>
+// skipped, so free and unknown space cost nothing; so are subtrees for which skip(centre, size)
+// holds (a caller's proof that no leaf inside can matter, e.g. a distance lower bound).
+template <typename F, typename S>
 bool for_occupied_leaves(const octomap::OcTree& tree, const octomap::OcTreeNode* node, const Eigen::Vector3d& centre,
-                         double size, unsigned depth, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, F&& f) {
+                         double size, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, F&& f, S&& skip) {
   const double h = 0.5 * size;
   if ((centre.array() + h < lo.array()).any() || (centre.array() - h > hi.array()).any()) return false;
   if (!tree.isNodeOccupied(node)) return false;
   if (!tree.nodeHasChildren(node)) return f(centre, size);
+  if (skip(centre, size)) return false;
   const double q = 0.5 * h;
+  // Only the octants the box reaches (child i has the high half of axis a when bit a is set).
+  unsigned low = 0, high = 0;
+  for (int a = 0; a < 3; ++a) {
+    if (lo[a] <= centre[a]) low |= 1u << a;
+    if (hi[a] >= centre[a]) high |= 1u << a;
+  }
   for (unsigned i = 0; i < 8; ++i) {
+    if ((i & ~high) != 0 || (~i & 7u & ~low) != 0) continue;
     if (!tree.nodeChildExists(node, i)) continue;
     const Eigen::Vector3d c = centre + Eigen::Vector3d(i & 1 ? q : -q, i & 2 ? q : -q, i & 4 ? q : -q);
-    if (for_occupied_leaves(tree, tree.getNodeChild(node, i), c, h, depth + 1, lo, hi, f)) return true;
+    if (for_occupied_leaves(tree, tree.getNodeChild(node, i), c, h, lo, hi, f, skip)) return true;
   }
   return false;
 }
 
+// Same, starting the descent at the deepest node whose cube contains [lo, hi] (found from the
+// OctoMap keys of the corners) instead of the root: the levels above cost nothing then.
+template <typename F, typename S>
+bool for_occupied_leaves(const octomap::OcTree& tree, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, F&& f,
+                         S&& skip) {
+  const octomap::OcTreeNode* node = tree.getRoot();
+  if (!node) return false;
+  // OctoMap's root cube is centred on the origin with edge resolution * 2^depth; leaf key k spans
+  // [(k - 2^(depth-1)) res, (k - 2^(depth-1) + 1) res) per axis.
+  const unsigned depth = tree.getTreeDepth();
+  const double res = tree.getResolution();
+  double size = res * static_cast<double>(1u << depth);
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  const double half_keys = static_cast<double>(1u << (depth - 1));
+  const double max_key = static_cast<double>((1u << depth) - 1);
+  unsigned kmin[3], kmax[3];
+  for (int a = 0; a < 3; ++a) {
+    // Widened by a key on both sides so that rounding can never exclude a touching leaf.
+    const double l = std::floor(lo[a] / res) + half_keys - 1.0, u = std::floor(hi[a] / res) + half_keys + 1.0;
+    if (!(l >= 0.0) || !(u <= max_key)) return for_occupied_leaves(tree, node, centre, size, lo, hi, f, skip);
+    kmin[a] = static_cast<unsigned>(l);
+    kmax[a] = static_cast<unsigned>(u);
+  }
+  for (unsigned level = 0; level < depth; ++level) {
+    const unsigned bit = depth - 1 - level;
+    unsigned child = 0;
+    bool same = true;
+    for (int a = 0; a < 3; ++a) {
+      const unsigned b = (kmin[a] >> bit) & 1u;
+      if (b != ((kmax[a] >> bit) & 1u) || (kmin[a] >> (bit + 1)) != (kmax[a] >> (bit + 1))) same = false;
+      child |= b << a;
+    }
+    if (!same || !tree.nodeHasChildren(node)) break;
+    if (!tree.nodeChildExists(node, child)) return false;  // unknown space: nothing occupied inside
+    const double q = 0.25 * size;
+    centre += Eigen::Vector3d(child & 1 ? q : -q, child & 2 ? q : -q, child & 4 ? q : -q);
+    size *= 0.5;
+    node = tree.getNodeChild(node, child);
+  }
+  return for_occupied_leaves(tree, node, centre, size, lo, hi, f, skip);
+}
+
 template <typename F>
 bool for_occupied_leaves(const octomap::OcTree& tree, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, F&& f) {
-  const octomap::OcTreeNode* root = tree.getRoot();
-  if (!root) return false;
-  // OctoMap's root cube is centred on the origin with edge resolution * 2^depth.
-  const double size = tree.getResolution() * static_cast<double>(1u << tree.getTreeDepth());
-  return for_occupied_leaves(tree, root, Eigen::Vector3d::Zero(), size, 0, lo, hi, f);
+  return for_occupied_leaves(tree, lo, hi, f, [](const Eigen::Vector3d&, double) { return false; });
 }
+
+// Broad phase of box queries against one octree: a dense bit grid of blocks (4 x 4 x 4 finest
+// voxels) over the occupied extent, set where an occupied leaf overlaps the block. A box that
+// overlaps no set block overlaps no occupied leaf (floor is monotone, so closed-interval overlap
+// carries over to the block indices), and the octree need not be descended. Built on demand.
+class BlockMask {
+ public:
+  explicit BlockMask(const octomap::OcTree& tree) : block_(4.0 * tree.getResolution()) {
+    std::vector<Eigen::Vector4d> leaves;
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+    for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
+      if (!tree.isNodeOccupied(*it)) continue;
+      const octomap::point3d c = it.getCoordinate();
+      const double h = 0.5 * it.getSize();
+      leaves.emplace_back(c.x(), c.y(), c.z(), h);
+      lo = lo.cwiseMin(Eigen::Vector3d(c.x() - h, c.y() - h, c.z() - h));
+      hi = hi.cwiseMax(Eigen::Vector3d(c.x() + h, c.y() + h, c.z() + h));
+    }
+    if (leaves.empty()) return;
+    origin_ = lo;
+    for (int a = 0; a < 3; ++a) n_[a] = static_cast<int>(std::floor((hi[a] - lo[a]) / block_)) + 1;
+    bits_.assign(static_cast<std::size_t>(n_[0]) * n_[1] * n_[2], 0);
+    for (const Eigen::Vector4d& l : leaves) {
+      int b0[3], b1[3];
+      const Eigen::Vector3d h = Eigen::Vector3d::Constant(l[3]);
+      if (!range(l.head<3>() - h, l.head<3>() + h, b0, b1)) continue;
+      for (int z = b0[2]; z <= b1[2]; ++z)
+        for (int y = b0[1]; y <= b1[1]; ++y)
+          for (int x = b0[0]; x <= b1[0]; ++x) bits_[index(x, y, z)] = 1;
+    }
+  }
+  // False when no occupied leaf overlaps the closed box [lo, hi].
+  bool any(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) const {
+    int b0[3], b1[3];
+    if (bits_.empty() || !range(lo, hi, b0, b1)) return false;
+    for (int z = b0[2]; z <= b1[2]; ++z)
+      for (int y = b0[1]; y <= b1[1]; ++y)
+        for (int x = b0[0]; x <= b1[0]; ++x)
+          if (bits_[index(x, y, z)]) return true;
+    return false;
+  }
+
+ private:
+  std::size_t index(int x, int y, int z) const {
+    return (static_cast<std::size_t>(z) * n_[1] + static_cast<std::size_t>(y)) * n_[0] + static_cast<std::size_t>(x);
+  }
+  // Blocks overlapping [lo, hi], clamped to the grid; false when none.
+  bool range(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, int b0[3], int b1[3]) const {
+    for (int a = 0; a < 3; ++a) {
+      const double l = std::floor((lo[a] - origin_[a]) / block_), u = std::floor((hi[a] - origin_[a]) / block_);
+      if (!(u >= 0.0) || !(l <= n_[a] - 1.0)) return false;
+      b0[a] = static_cast<int>(std::max(l, 0.0));
+      b1[a] = static_cast<int>(std::min(u, n_[a] - 1.0));
+    }
+    return true;
+  }
+  double block_;
+  Eigen::Vector3d origin_ = Eigen::Vector3d::Zero();
+  int n_[3] = {0, 0, 0};
+  std::vector<char> bits_;
+};
 
 double aabb_distance(const fcl::AABBd& a, const Eigen::Vector3d& c, double h) {
   const Eigen::Vector3d gap = (a.min_.array() - (c.array() + h)).max((c.array() - h) - a.max_.array()).max(0.0);
@@ -114,7 +223,11 @@ struct Body {
     if (bound_kind == 1) {
       d = p.norm() - bound_half.x();
     } else if (bound_kind == 2) {
-      d = std::hypot(std::max(std::hypot(p.x(), p.y()) - bound_half.x(), 0.0), std::max(std::abs(p.z()) - bound_half.z(), 0.0));
+      {
+        const double r = std::max(std::sqrt(p.x() * p.x() + p.y() * p.y()) - bound_half.x(), 0.0);
+        const double z = std::max(std::abs(p.z()) - bound_half.z(), 0.0);
+        d = std::sqrt(r * r + z * z);
+      }
     } else {
       d = (p.cwiseAbs() - bound_half).cwiseMax(0.0).norm();
     }
@@ -132,6 +245,17 @@ struct Obstacle {
 
 struct CollisionWorld::Impl {
   std::vector<Body> bodies;
+  // The block mask of `tree`, built once the map has served enough box queries to pay for it
+  // (a quarter of its node count).
+  std::unique_ptr<BlockMask> mask;
+  std::size_t map_queries = 0;
+  // Occupied leaves overlapping [lo, hi] (for_occupied_leaves), with the block mask in front.
+  template <typename F, typename S>
+  bool occupied_leaves(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, F&& f, S&& skip) {
+    if (!mask && ++map_queries > std::max<std::size_t>(256, tree->size() / 4)) mask = std::make_unique<BlockMask>(*tree);
+    if (mask && !mask->any(lo, hi)) return false;
+    return for_occupied_leaves(*tree, lo, hi, f, skip);
+  }
   std::vector<std::pair<int, int>> self_pairs;  // body indices, links not allowed to touch
   std::shared_ptr<const octomap::OcTree> tree;
   std::shared_ptr<fcl::OcTreed> fcl_tree;
@@ -279,6 +403,8 @@ CollisionWorld::~CollisionWorld() = default;
 
 void CollisionWorld::set_map(std::shared_ptr<const octomap::OcTree> tree) {
   impl_->tree = std::move(tree);
+  impl_->mask.reset();
+  impl_->map_queries = 0;
   if (!impl_->tree) {
     impl_->fcl_tree.reset();
     impl_->map_object.reset();
@@ -356,6 +482,7 @@ bool self_pair_hit(const Body& a, const Body& b, double self_padding) {
 }  // namespace
 
 CollisionReport CollisionWorld::check(std::span<const double> q) {
+  ++check_count_;
   CollisionReport r = check_environment(q);  // updates the poses
   if (r.collision()) return r;
   return self_collision_at_current_poses();
@@ -392,12 +519,18 @@ CollisionReport CollisionWorld::check_environment(std::span<const double> q) {
         // Candidates culled by the mesh's bounding box; cheap BVH collisions first (early exit),
         // distances only when nothing touches.
         impl_->candidates.clear();
-        for_occupied_leaves(*impl_->tree, box.min_, box.max_, [&](const Eigen::Vector3d& c, double size) {
-          const double lb = b.distance_lower_bound(c, size);
-          if (lb < pad || (pad == 0.0 && lb <= 0.0))
-            impl_->candidates.push_back({lb, Eigen::Vector4d(c.x(), c.y(), c.z(), size)});
-          return false;
-        });
+        impl_->occupied_leaves(
+            box.min_, box.max_,
+            [&](const Eigen::Vector3d& c, double size) {
+              const double lb = b.distance_lower_bound(c, size);
+              if (lb < pad || (pad == 0.0 && lb <= 0.0))
+                impl_->candidates.push_back({lb, Eigen::Vector4d(c.x(), c.y(), c.z(), size)});
+              return false;
+            },
+            [&](const Eigen::Vector3d& c, double size) {
+              const double lb = b.distance_lower_bound(c, size);
+              return !(lb < pad || (pad == 0.0 && lb <= 0.0));
+            });
         for (const auto& cand : impl_->candidates)
           if (collide(*b.raw, impl_->place_voxel(cand.second.head<3>(), cand.second[3]))) {
             hit = true;
@@ -414,10 +547,12 @@ CollisionReport CollisionWorld::check_environment(std::span<const double> q) {
           hit = collide(*b.env, *impl_->map_object);  // FCL's own octree traversal (OBB culling)
       } else {
         // Narrow phase per voxel: cull by the body's own bounding shape, then FCL shape vs cube.
-        hit = for_occupied_leaves(*impl_->tree, box.min_, box.max_, [&](const Eigen::Vector3d& c, double size) {
-          if (b.distance_lower_bound(c, size) >= pad) return false;
-          return collide(*b.env, impl_->place_voxel(c, size));
-        });
+        // Inner nodes are culled by the same bound (it holds for any cube).
+        const auto far = [&](const Eigen::Vector3d& c, double size) { return b.distance_lower_bound(c, size) >= pad; };
+        hit = impl_->occupied_leaves(
+            box.min_, box.max_,
+            [&](const Eigen::Vector3d& c, double size) { return !far(c, size) && collide(*b.env, impl_->place_voxel(c, size)); },
+            far);
       }
       if (hit) return {ContactKind::kMap, b.link, -1, -1};
     }

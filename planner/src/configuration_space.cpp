@@ -130,11 +130,12 @@ bool WorldValidityChecker::isValid(const ob::State* state) const {
 }
 
 bool segment_free(collision::CollisionWorld& world, std::span<const double> a, std::span<const double> b,
-                  std::vector<double>& q) {
+                  std::vector<double>& q, unsigned coarseness) {
   // The samples of CollisionWorld::check_segment (same count, same configurations, so the same
   // certificate), visited coarse to fine so that colliding motions are rejected early.
   const auto& o = world.options();
-  const double step = o.self_padding > 0.0 ? std::min(o.padding, o.self_padding) : o.padding;
+  const double step = (o.self_padding > 0.0 ? std::min(o.padding, o.self_padding) : o.padding) *
+                      static_cast<double>(std::max(1u, coarseness));
   const double d = world.model().max_displacement(a, b);
   if (!std::isfinite(d)) return false;
   const std::size_t intervals = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(d / step)));
@@ -157,8 +158,9 @@ bool segment_free(collision::CollisionWorld& world, std::span<const double> a, s
 }
 
 CertifiedMotionValidator::CertifiedMotionValidator(const ob::SpaceInformationPtr& si, const ConfigurationSpace& cs,
-                                                   collision::CollisionWorld& world)
-    : ob::MotionValidator(si), cs_(cs), world_(world), a_(cs.dofs()), b_(cs.dofs()), q_(cs.dofs()) {}
+                                                   collision::CollisionWorld& world, unsigned coarseness)
+    : ob::MotionValidator(si), cs_(cs), world_(world), coarseness_(coarseness), a_(cs.dofs()), b_(cs.dofs()),
+      q_(cs.dofs()) {}
 
 void CertifiedMotionValidator::endpoints(const ob::State* s1, const ob::State* s2) const {
   cs_.from_state(s1, a_);
@@ -173,7 +175,7 @@ bool CertifiedMotionValidator::checkMotion(const ob::State* s1, const ob::State*
     ++invalid_;
     return false;
   }
-  const bool ok = segment_free(world_, a_, b_, q_);
+  const bool ok = segment_free(world_, a_, b_, q_, coarseness_);
   ok ? ++valid_ : ++invalid_;
   return ok;
 }

@@ -1,5 +1,6 @@
 #pragma once
 // Internal: the OMPL state space of a RobotModel and the conversions q <-> OMPL state.
+#include <algorithm>
 #include <memory>
 #include <span>
 #include <vector>
@@ -47,11 +48,14 @@ class WorldValidityChecker : public ompl::base::StateValidityChecker {
   mutable std::vector<double> q_;
 };
 
-/// OMPL motion validation = CollisionWorld::check_segment (certified at the padding).
+/// OMPL motion validation = CollisionWorld::check_segment (certified at the padding). With
+/// `coarseness` k > 1 the 2-argument check visits only every sample of a k times coarser grid
+/// (lazy planning: not certified; the planner certifies the final path).
 class CertifiedMotionValidator : public ompl::base::MotionValidator {
  public:
   CertifiedMotionValidator(const ompl::base::SpaceInformationPtr& si, const ConfigurationSpace& cs,
-                           collision::CollisionWorld& world);
+                           collision::CollisionWorld& world, unsigned coarseness = 1);
+  void set_coarseness(unsigned coarseness) { coarseness_ = std::max(1u, coarseness); }
   bool checkMotion(const ompl::base::State* s1, const ompl::base::State* s2) const override;
   bool checkMotion(const ompl::base::State* s1, const ompl::base::State* s2,
                    std::pair<ompl::base::State*, double>& last_valid) const override;
@@ -61,13 +65,15 @@ class CertifiedMotionValidator : public ompl::base::MotionValidator {
   void endpoints(const ompl::base::State* s1, const ompl::base::State* s2) const;
   const ConfigurationSpace& cs_;
   collision::CollisionWorld& world_;
+  unsigned coarseness_;
   mutable std::vector<double> a_, b_, q_;
 };
 
 /// The certified straight-segment check of CollisionWorld::check_segment (the same samples),
-/// visited coarse to fine; `q` is scratch space. True when free.
+/// visited coarse to fine; `q` is scratch space. True when free. `coarseness` k > 1: samples k
+/// times farther apart (a fast, uncertified pre-check for lazy planning).
 bool segment_free(collision::CollisionWorld& world, std::span<const double> a, std::span<const double> b,
-                  std::vector<double>& q);
+                  std::vector<double>& q, unsigned coarseness = 1);
 
 /// Wraps an angle to [-pi, pi).
 double wrap_angle(double x);

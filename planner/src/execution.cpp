@@ -40,7 +40,7 @@ Execution::Execution(const Plan& plan) {
   Limits limits{plan.max_velocity, plan.max_acceleration, plan.max_jerk};
   std::vector<double> p = plan.start.position, v = plan.start.velocity, a = plan.start.acceleration;
   for (std::size_t h = 1; h < plan.milestones.size(); ++h) {
-    const otg::Input in = leg_input(p, v, a, plan.milestones[h], limits, plan.synchronization);
+    const otg::Input in = leg_input(p, v, a, plan.milestones[h], limits, plan.leg_synchronization(h));
     otg::Trajectory leg(in.dofs());
     std::string reason;
     if (otg::is_error(otg::calculate(in, leg, &reason)))

@@ -12,7 +12,9 @@ using nlohmann::json;
 json plan_json(const Plan& p) {
   json ms = json::array();
   for (const Milestone& m : p.milestones) ms.push_back({{"position", m.position}, {"velocity", m.velocity}});
-  return {
+  json legs = json::array();
+  for (otg::Synchronization s : p.leg_synchronizations) legs.push_back(otg::to_string(s));
+  json out = {
       {"joint_names", p.joint_names},
       {"start",
        {{"position", p.start.position}, {"velocity", p.start.velocity}, {"acceleration", p.start.acceleration}}},
@@ -26,10 +28,20 @@ json plan_json(const Plan& p) {
       {"simplification_time_s", p.simplification_time},
       {"parameterization_time_s", p.parameterization_time},
       {"shrunk_milestones", p.shrunk_milestones},
+      {"lazy_retries", p.lazy_retries},
       {"otg_calculations", p.otg_calculations},
       {"planner", p.planner},
       {"seed", p.seed},
   };
+  if (!p.leg_synchronizations.empty()) out["leg_synchronizations"] = legs;
+  return out;
+}
+
+otg::Synchronization synchronization_from(const std::string& sync, const std::string& key) {
+  if (sync == "time") return otg::Synchronization::time;
+  if (sync == "phase") return otg::Synchronization::phase;
+  if (sync == "none") return otg::Synchronization::none;
+  throw std::invalid_argument("plan JSON: '" + key + "' must be time, phase or none, got '" + sync + "'");
 }
 
 const json& need(const json& j, const char* key, const std::string& where) {
@@ -85,11 +97,12 @@ Plan plan_from_json(const std::string& text) {
   p.max_velocity = get<std::vector<double>>(l, "velocity", "limits.");
   p.max_acceleration = get<std::vector<double>>(l, "acceleration", "limits.");
   p.max_jerk = get<std::vector<double>>(l, "jerk", "limits.");
-  const std::string sync = get<std::string>(j, "synchronization", "");
-  if (sync == "time") p.synchronization = otg::Synchronization::time;
-  else if (sync == "phase") p.synchronization = otg::Synchronization::phase;
-  else if (sync == "none") p.synchronization = otg::Synchronization::none;
-  else throw std::invalid_argument("plan JSON: 'synchronization' must be time, phase or none, got '" + sync + "'");
+  p.synchronization = synchronization_from(get<std::string>(j, "synchronization", ""), "synchronization");
+  if (j.contains("leg_synchronizations")) {
+    const auto legs = get<std::vector<std::string>>(j, "leg_synchronizations", "");
+    for (std::size_t h = 0; h < legs.size(); ++h)
+      p.leg_synchronizations.push_back(synchronization_from(legs[h], "leg_synchronizations[" + std::to_string(h) + "]"));
+  }
   p.leg_durations = get<std::vector<double>>(j, "leg_durations_s", "");
   p.executed_duration = get<double>(j, "executed_duration_s", "");
   p.path_length = get<double>(j, "path_length", "");
@@ -97,6 +110,7 @@ Plan plan_from_json(const std::string& text) {
   p.simplification_time = get<double>(j, "simplification_time_s", "");
   p.parameterization_time = get<double>(j, "parameterization_time_s", "");
   p.shrunk_milestones = get<std::size_t>(j, "shrunk_milestones", "");
+  if (j.contains("lazy_retries")) p.lazy_retries = get<std::size_t>(j, "lazy_retries", "");
   p.otg_calculations = get<std::size_t>(j, "otg_calculations", "");
   p.planner = get<std::string>(j, "planner", "");
   p.seed = get<std::uint32_t>(j, "seed", "");
@@ -114,6 +128,9 @@ Plan plan_from_json(const std::string& text) {
   check(p.max_velocity, "limits.velocity");
   check(p.max_acceleration, "limits.acceleration");
   check(p.max_jerk, "limits.jerk");
+  if (!p.leg_synchronizations.empty() && p.leg_synchronizations.size() + 1 != p.milestones.size())
+    throw std::invalid_argument("plan JSON: 'leg_synchronizations' must have one entry per leg (" +
+                                std::to_string(p.milestones.empty() ? 0 : p.milestones.size() - 1) + ")");
   return p;
 }
 

@@ -158,6 +158,7 @@ std::string check_options(const collision::RobotModel& model, const PlannerOptio
     return "time_budget must be > 0 and finite, got " + std::to_string(o.time_budget);
   if (o.seed == 0) return "seed must be > 0 (OMPL rejects 0)";
   if (!(o.range >= 0.0) || !std::isfinite(o.range)) return "range must be >= 0 and finite";
+  if (o.lazy_factor < 1) return "lazy_factor must be >= 1 (1: certified motion checks throughout)";
   if (!(o.velocities.scale >= 0.0 && o.velocities.scale <= 1.0)) return "velocities.scale must be in [0, 1]";
   const std::size_t n = model.dof();
   if (!o.bounds.empty()) {
@@ -198,6 +199,23 @@ Planner::Planner(collision::CollisionWorld& world) : world_(world) {}
 
 PlanOutcome Planner::plan_path(std::span<const double> from, std::span<const double> goal, const PlannerOptions& options,
                                std::vector<std::vector<double>>& path) {
+  bool retry = false;
+  PlanOutcome out = plan_path_once(from, goal, options, path, retry);
+  if (!retry) return out;
+  // A lazily found path failed its certification: plan again with certified checks throughout.
+  PlannerOptions certified = options;
+  certified.lazy_factor = 1;
+  PlanOutcome again = plan_path_once(from, goal, certified, path, retry);
+  again.plan.planning_time += out.plan.planning_time;
+  again.plan.simplification_time += out.plan.simplification_time;
+  again.plan.lazy_retries = 2;
+  return again;
+}
+
+PlanOutcome Planner::plan_path_once(std::span<const double> from, std::span<const double> goal,
+                                    const PlannerOptions& options, std::vector<std::vector<double>>& path,
+                                    bool& retry) {
+  retry = false;
   const collision::RobotModel& model = world_.model();
   const std::size_t n = model.dof();
   path.clear();
@@ -220,13 +238,17 @@ PlanOutcome Planner::plan_path(std::span<const double> from, std::span<const dou
   }
   auto si = std::make_shared<ob::SpaceInformation>(cs.space());
   si->setStateValidityChecker(std::make_shared<detail::WorldValidityChecker>(si, cs, world_));
-  si->setMotionValidator(std::make_shared<detail::CertifiedMotionValidator>(si, cs, world_));
+  const unsigned coarse = std::max(1u, options.lazy_factor);
+  auto validator = std::make_shared<detail::CertifiedMotionValidator>(si, cs, world_, coarse);
+  si->setMotionValidator(validator);
+  std::string certification_failure;
   si->setup();
 
   const auto t0 = Clock::now();
   std::vector<std::vector<double>> raw;
   // The straight segment first: when it is free, OMPL is not needed.
-  if (options.try_direct && world_.check_segment(from_q, goal_q).collision_free) {
+  std::vector<double> direct_scratch;
+  if (options.try_direct && detail::segment_free(world_, from_q, goal_q, direct_scratch)) {
     raw = {from_q, goal_q};
     out.plan.planning_time = seconds_since(t0);
     path = raw;
@@ -271,7 +293,6 @@ PlanOutcome Planner::plan_path(std::span<const double> from, std::span<const dou
     return fail(PlanError::no_solution, m.str());
   }
   auto* solution = pdef->getSolutionPath()->as<og::PathGeometric>();
-  og::PathGeometric geo(*solution);
 
   const auto t1 = Clock::now();
   auto to_q = [&](const ob::State* st) {
@@ -279,77 +300,106 @@ PlanOutcome Planner::plan_path(std::span<const double> from, std::span<const dou
     cs.from_state(st, q);
     return q;
   };
-  if (options.simplify && geo.getStateCount() > 2) {
-    og::PathSimplifier simplifier(si);
-    for (int round = 0; round < 3; ++round) {
-      const bool a = simplifier.reduceVertices(geo);
-      const bool b = geo.getStateCount() > 2 && simplifier.shortcutPath(geo);
-      if (!a && !b) break;
+  // Simplifies the OMPL solution with motion checks of the given coarseness into `raw` and
+  // certifies every final edge; false when an edge fails its certification.
+  auto build = [&](unsigned factor) {
+    validator->set_coarseness(factor);
+    raw.clear();
+    og::PathGeometric geo(*solution);
+    if (options.simplify && geo.getStateCount() > 2) {
+      og::PathSimplifier simplifier(si);
+      for (int round = 0; round < 3; ++round) {
+        const bool a = simplifier.reduceVertices(geo);
+        const bool b = geo.getStateCount() > 2 && simplifier.shortcutPath(geo);
+        if (!a && !b) break;
+      }
+      // Greedy: from each kept vertex, jump to the farthest vertex it sees directly.
+      std::vector<ob::State*> kept;
+      std::size_t i = 0;
+      const std::size_t last = geo.getStateCount() - 1;
+      kept.push_back(geo.getState(0));
+      while (i < last) {
+        std::size_t k = last;
+        while (k > i + 1 && !si->checkMotion(geo.getState(i), geo.getState(k))) --k;
+        kept.push_back(geo.getState(k));
+        i = k;
+      }
+      og::PathGeometric reduced(si);
+      for (ob::State* st : kept) reduced.append(st);
+      geo = reduced;
     }
-    // Greedy: from each kept vertex, jump to the farthest vertex it sees directly.
-    std::vector<ob::State*> kept;
-    std::size_t i = 0;
-    const std::size_t last = geo.getStateCount() - 1;
-    kept.push_back(geo.getState(0));
-    while (i < last) {
-      std::size_t k = last;
-      while (k > i + 1 && !si->checkMotion(geo.getState(i), geo.getState(k))) --k;
-      kept.push_back(geo.getState(k));
-      i = k;
-    }
-    og::PathGeometric reduced(si);
-    for (ob::State* st : kept) reduced.append(st);
-    geo = reduced;
-  }
-  for (std::size_t k = 0; k < geo.getStateCount(); ++k) raw.push_back(to_q(geo.getState(k)));
-  out.plan.simplification_time = seconds_since(t1);
+    for (std::size_t k = 0; k < geo.getStateCount(); ++k) raw.push_back(to_q(geo.getState(k)));
 
-  // Unwrap continuous joints along the path and pin the exact endpoints.
-  raw.front() = from_q;
-  for (std::size_t k = 1; k < raw.size(); ++k)
-    for (std::size_t j = 0; j < n; ++j)
-      if (cs.continuous(j)) raw[k][j] = raw[k - 1][j] + detail::wrap_angle(raw[k][j] - raw[k - 1][j]);
-  for (std::size_t j = 0; j < n; ++j) {
-    if (!cs.continuous(j)) {
-      raw.back()[j] = goal_q[j];
-    } else {
-      // Same angle as the goal, on the unwrapped branch the path arrived on.
-      raw.back()[j] = raw.back()[j] + detail::wrap_angle(goal[j] - raw.back()[j]);
+    // Unwrap continuous joints along the path and pin the exact endpoints.
+    raw.front() = from_q;
+    for (std::size_t k = 1; k < raw.size(); ++k)
+      for (std::size_t j = 0; j < n; ++j)
+        if (cs.continuous(j)) raw[k][j] = raw[k - 1][j] + detail::wrap_angle(raw[k][j] - raw[k - 1][j]);
+    for (std::size_t j = 0; j < n; ++j) {
+      if (!cs.continuous(j)) {
+        raw.back()[j] = goal_q[j];
+      } else {
+        // Same angle as the goal, on the unwrapped branch the path arrived on.
+        raw.back()[j] = raw.back()[j] + detail::wrap_angle(goal[j] - raw.back()[j]);
+      }
     }
-  }
-  // Straighten: pull each interior vertex toward the midpoint of its neighbours while both edges
-  // stay free, then drop vertices whose neighbours see each other. Removes detours, overshoots past
-  // the goal and motion of DOFs that did not need to move; deterministic.
-  if (options.simplify && raw.size() > 2) {
-    std::vector<double> scratch, cand(n);
-    for (int round = 0; round < 6; ++round) {
-      for (std::size_t k = 1; k + 1 < raw.size(); ++k) {
-        for (double alpha : {1.0, 0.5, 0.25}) {
-          for (std::size_t j = 0; j < n; ++j)
-            cand[j] = raw[k][j] + alpha * (0.5 * (raw[k - 1][j] + raw[k + 1][j]) - raw[k][j]);
-          if (!world_.within_limits(cand) || !limit_violation(model, cand, options.bounds, "").empty()) continue;
-          if (detail::segment_free(world_, raw[k - 1], cand, scratch) && detail::segment_free(world_, cand, raw[k + 1], scratch)) {
-            raw[k] = cand;
-            break;
+    // Straighten: pull each interior vertex toward the midpoint of its neighbours while both edges
+    // stay free, then drop vertices whose neighbours see each other. Removes detours, overshoots
+    // past the goal and motion of DOFs that did not need to move; deterministic.
+    if (options.simplify && raw.size() > 2) {
+      std::vector<double> scratch, cand(n);
+      for (int round = 0; round < 6; ++round) {
+        const double length_before = polyline_length(raw);
+        for (std::size_t k = 1; k + 1 < raw.size(); ++k) {
+          for (double alpha : {1.0, 0.5, 0.25}) {
+            for (std::size_t j = 0; j < n; ++j)
+              cand[j] = raw[k][j] + alpha * (0.5 * (raw[k - 1][j] + raw[k + 1][j]) - raw[k][j]);
+            if (!world_.within_limits(cand) || !limit_violation(model, cand, options.bounds, "").empty()) continue;
+            if (detail::segment_free(world_, raw[k - 1], cand, scratch, factor) &&
+                detail::segment_free(world_, cand, raw[k + 1], scratch, factor)) {
+              raw[k] = cand;
+              break;
+            }
           }
         }
-      }
-      for (std::size_t k = 1; k + 1 < raw.size();) {
-        if (detail::segment_free(world_, raw[k - 1], raw[k + 1], scratch))
-          raw.erase(raw.begin() + static_cast<std::ptrdiff_t>(k));
-        else
-          ++k;
+        for (std::size_t k = 1; k + 1 < raw.size();) {
+          if (detail::segment_free(world_, raw[k - 1], raw[k + 1], scratch, factor))
+            raw.erase(raw.begin() + static_cast<std::ptrdiff_t>(k));
+          else
+            ++k;
+        }
+        // Converged: another round would shorten the path by less than 0.1 %.
+        if (polyline_length(raw) > 0.999 * length_before) break;
       }
     }
+    // Every edge must be certified free: the zero-velocity fallback relies on it.
+    for (std::size_t k = 1; k < raw.size(); ++k) {
+      const collision::SweepReport r = world_.check_segment(raw[k - 1], raw[k]);
+      if (!r.collision_free) {
+        certification_failure = "edge " + std::to_string(k) + " of the OMPL path fails the certified segment check: " +
+                                r.contact.describe(model);
+        return false;
+      }
+    }
+    return true;
+  };
+  // Lazy checks: when an edge of the lazily simplified path fails its certification, simplify the
+  // same OMPL solution again with certified checks; when that fails too (an edge of the solution
+  // itself), plan again with certified checks throughout.
+  bool built = build(coarse);
+  if (!built && coarse > 1) {
+    out.plan.lazy_retries = 1;
+    built = build(1);
+  }
+  if (!built) {
     out.plan.simplification_time = seconds_since(t1);
+    if (coarse > 1) {
+      retry = true;
+      return out;
+    }
+    return fail(PlanError::no_solution, certification_failure);
   }
-  // Every edge must be certified free: the zero-velocity fallback relies on it.
-  for (std::size_t k = 1; k < raw.size(); ++k) {
-    const collision::SweepReport r = world_.check_segment(raw[k - 1], raw[k]);
-    if (!r.collision_free)
-      return fail(PlanError::no_solution, "edge " + std::to_string(k) + " of the OMPL path fails the certified segment check: " +
-                                              r.contact.describe(model));
-  }
+  out.plan.simplification_time = seconds_since(t1);
   path = std::move(raw);
   out.plan.path_length = polyline_length(path);
   return out;
@@ -438,6 +488,7 @@ PlanOutcome Planner::plan(const StartState& start, std::span<const double> goal,
   p.max_jerk = limits.jerk;
   p.synchronization = otg::Synchronization::phase;
   p.leg_durations = par.leg_durations;
+  p.leg_synchronizations = par.leg_synchronizations;
   p.executed_duration = 0.0;
   for (double d : p.leg_durations) p.executed_duration += d;
   p.path_length = polyline_length(path);

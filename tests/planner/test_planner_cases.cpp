@@ -241,6 +241,126 @@ TEST(Planner, FailingMilestoneVelocitiesShrink) {
   EXPECT_NE(first_collision(naive, truth), "");
 }
 
+// The optimized milestone velocities (the default) never make the execution longer than the
+// heuristic alone or than stop-and-go on the same path, and the plan they give is safe at 1 ms
+// against the unpadded geometry.
+TEST(Planner, OptimizedVelocitiesNeverSlowerThanHeuristicOrStopAndGo) {
+  for (int which : {1, 0}) {
+    Scene s = which == 1 ? base_through_room() : arm_over_table();
+    Scene truth = which == 1 ? base_through_room(0.0) : arm_over_table(0.0);
+    SCOPED_TRACE(s.name);
+    planner::Planner p(*s.world);
+    const auto limits = planner::limits_from(s.model->limits());
+    planner::VelocityOptions heuristic, stop;
+    heuristic.optimize = false;
+    stop.enabled = false;
+    for (std::uint32_t seed = env_seed(1); seed < env_seed(1) + 3; ++seed) {
+      SCOPED_TRACE("seed = " + std::to_string(seed));
+      std::vector<std::vector<double>> path;
+      ASSERT_TRUE(p.plan_path(s.start, s.goal, options_for(s, seed), path).ok());
+      const auto opt = planner::parameterize(*s.world, {s.start, {}, {}}, path, limits);
+      const auto heu = planner::parameterize(*s.world, {s.start, {}, {}}, path, limits, heuristic);
+      const auto sag = planner::parameterize(*s.world, {s.start, {}, {}}, path, limits, stop);
+      ASSERT_TRUE(opt.ok() && heu.ok() && sag.ok()) << opt.message << heu.message << sag.message;
+      double t_opt = 0, t_heu = 0, t_sag = 0;
+      for (double d : opt.leg_durations) t_opt += d;
+      for (double d : heu.leg_durations) t_heu += d;
+      for (double d : sag.leg_durations) t_sag += d;
+      EXPECT_LE(t_opt, t_heu * (1 + 1e-12));
+      EXPECT_LE(t_opt, t_sag * (1 + 1e-12));
+      std::printf("[ optimize ] %s seed %u: stop-and-go %.3f s, heuristic %.3f s, optimized %.3f s\n", s.name.c_str(),
+                  seed, t_sag, t_heu, t_opt);
+      ASSERT_EQ(opt.leg_synchronizations.size(), opt.leg_durations.size());
+      planner::Plan plan;
+      plan.start = {s.start, std::vector<double>(s.start.size(), 0.0), std::vector<double>(s.start.size(), 0.0)};
+      plan.milestones = opt.milestones;
+      plan.leg_synchronizations = opt.leg_synchronizations;
+      plan.max_velocity = limits.velocity;
+      plan.max_acceleration = limits.acceleration;
+      plan.max_jerk = limits.jerk;
+      const Execution ex(plan);
+      for (std::size_t h = 0; h < ex.legs().size(); ++h) EXPECT_NEAR(ex.legs()[h].duration, opt.leg_durations[h], 1e-9);
+      EXPECT_EQ(first_collision(plan, *truth.world), "");
+    }
+  }
+}
+
+// Per-leg time synchronization (off by default) keeps the guarantees: never slower, executable.
+TEST(Planner, PerLegSynchronizationIsValidatedAndRecorded) {
+  Scene s = base_through_room();
+  Scene truth = base_through_room(0.0);
+  planner::Planner p(*s.world);
+  PlannerOptions o = options_for(s, env_seed(6));
+  o.velocities.per_leg_synchronization = true;
+  const auto out = p.plan({s.start, {}, {}}, s.goal, o);
+  ASSERT_TRUE(out.ok()) << out.message;
+  EXPECT_EQ(out.plan.leg_synchronizations.size(), out.plan.leg_durations.size());
+  EXPECT_EQ(first_collision(out.plan, *truth.world), "");
+  // JSON keeps the per-leg synchronizations.
+  planner::Plan edited = out.plan;
+  edited.leg_synchronizations.back() = otg::Synchronization::time;
+  const planner::Plan back = planner::plan_from_json(planner::plan_to_json(edited));
+  EXPECT_EQ(back.leg_synchronizations, edited.leg_synchronizations);
+}
+
+// Lazy motion checks (the default) and certified checks throughout both give paths whose every
+// edge passes the certified segment check; a very coarse lazy factor forces the fallbacks.
+TEST(Planner, LazyChecksEndInCertifiedEdges) {
+  Scene s = base_through_room();
+  planner::Planner p(*s.world);
+  std::size_t fallbacks = 0;
+  for (unsigned lazy : {1u, 4u, 64u}) {
+    for (std::uint32_t seed = env_seed(1); seed < env_seed(1) + 3; ++seed) {
+      SCOPED_TRACE("lazy_factor " + std::to_string(lazy) + ", seed " + std::to_string(seed));
+      PlannerOptions o = options_for(s, seed);
+      o.lazy_factor = lazy;
+      std::vector<std::vector<double>> path;
+      const auto out = p.plan_path(s.start, s.goal, o, path);
+      ASSERT_TRUE(out.ok()) << out.message;
+      if (lazy == 1) EXPECT_EQ(out.plan.lazy_retries, 0u);
+      fallbacks += out.plan.lazy_retries > 0 ? 1 : 0;
+      for (std::size_t k = 1; k < path.size(); ++k) EXPECT_TRUE(s.world->check_segment(path[k - 1], path[k]).collision_free);
+      // Repeatable, fallbacks included.
+      std::vector<std::vector<double>> again;
+      ASSERT_TRUE(p.plan_path(s.start, s.goal, o, again).ok());
+      EXPECT_EQ(path, again);
+    }
+  }
+  EXPECT_GT(fallbacks, 0u) << "lazy_factor 64 (1.28 m between samples) should need certified re-simplification";
+  PlannerOptions bad = options_for(s, 1);
+  bad.lazy_factor = 0;
+  EXPECT_EQ(p.plan({s.start, {}, {}}, s.goal, bad).error, PlanError::invalid_input);
+}
+
+// The map broad phase (block mask, built after enough queries) and the octree descent from the
+// deepest enclosing node answer exactly like a fresh world that descends from the root.
+TEST(CollisionBroadPhase, SameAnswersOnceTheBlockMaskIsBuilt) {
+  Scene s = mobile_manipulator_reach();
+  Scene fresh = mobile_manipulator_reach();
+  const auto& m = *s.model;
+  std::mt19937 rng(env_seed(3));
+  std::vector<double> q(m.dof());
+  std::size_t collisions = 0;
+  const auto tree =
+      scenarios::load_scenario(kPlannerSource / "scenarios/planning/mobile-manipulator-reach.yaml").world.map.tree;
+  ASSERT_TRUE(tree);
+  for (int k = 0; k < 4000; ++k) {
+    for (std::size_t j = 0; j < m.dof(); ++j) {
+      double lo = std::isfinite(m.limits()[j].lower) ? m.limits()[j].lower : -3.14159;
+      double hi = std::isfinite(m.limits()[j].upper) ? m.limits()[j].upper : 3.14159;
+      if (!s.bounds.empty() && std::isfinite(m.limits()[j].lower)) lo = s.bounds[j].lower, hi = s.bounds[j].upper;
+      q[j] = std::uniform_real_distribution<double>(lo, hi)(rng);
+    }
+    fresh.world->set_map(tree);  // resets the broad phase: the first queries descend the octree
+    const auto a = s.world->check_environment(q);
+    const auto b = fresh.world->check_environment(q);
+    ASSERT_EQ(a.collision(), b.collision()) << "configuration " << k;
+    collisions += a.collision() ? 1 : 0;
+  }
+  EXPECT_GT(collisions, 400u);
+  EXPECT_LT(collisions, 3600u);
+}
+
 TEST(NominalVelocities, BisectorWithinLimitsZeroAtEndsAndReversals) {
   const std::uint32_t seed = env_seed(21);
   SCOPED_TRACE("seed = " + std::to_string(seed));

@@ -153,6 +153,9 @@ class CollisionWorld {
   SweepReport check_trajectory(const Motion& motion, double t0, double t1,
                                std::span<const double> max_speed = {});
 
+  /// Number of check() calls so far (also those made by is_valid and the sweeps); for profiling.
+  std::size_t check_count() const { return check_count_; }
+
   /// Link poses of the last query (links() order).
   const std::vector<Eigen::Isometry3d>& link_poses() const { return X_WL_; }
 
@@ -165,6 +168,7 @@ class CollisionWorld {
   std::shared_ptr<const AllowedCollisionMatrix> acm_;
   std::vector<Eigen::Isometry3d> X_WL_;
   std::vector<double> q_buffer_;
+  std::size_t check_count_ = 0;
   std::unique_ptr<Impl> impl_;
 };
 

@@ -41,6 +41,8 @@ class Planner {
   collision::CollisionWorld& world() { return world_; }
 
  private:
+  PlanOutcome plan_path_once(std::span<const double> from, std::span<const double> goal, const PlannerOptions& options,
+                             std::vector<std::vector<double>>& path, bool& retry);
   collision::CollisionWorld& world_;
 };
 

@@ -69,6 +69,17 @@ struct VelocityOptions {
   double scale = 1.0;
   /// How often a failing milestone's velocity is halved before it is set to zero.
   unsigned halvings = 3;
+  /// After the validated heuristic: coordinate descent over each interior milestone's velocity
+  /// vector (a few directions between the incoming and outgoing edge, speeds up to the velocity
+  /// limit along them), minimizing the executed durations of its two legs; a candidate is taken
+  /// only when both legs pass the same certified validation. Never longer than the heuristic.
+  bool optimize = true;
+  /// Coordinate-descent sweeps over the milestones (each visits every interior milestone once).
+  unsigned optimization_passes = 2;
+  /// Per leg, time synchronization where it is shorter than phase synchronization and the leg
+  /// passes validation (Plan::leg_synchronizations); false (default: on the shipped scenes it
+  /// shortened nothing and doubled the OTG work): phase for every leg.
+  bool per_leg_synchronization = false;
 };
 
 /// Options of one planning request.
@@ -94,6 +105,13 @@ struct PlannerOptions {
   /// Try the straight segment start -> goal first (certified check); when it is free, OMPL is not
   /// called and the path has two vertices.
   bool try_direct = true;
+  /// Lazy motion checks: during the OMPL solve and the simplification, motions are checked at
+  /// samples `lazy_factor` times farther apart than the certified spacing (still coarse to fine).
+  /// That is not a certificate; every edge of the final path is then certified with the full
+  /// check (CollisionWorld::check_segment), and when one fails the whole request is planned again
+  /// with certified checks throughout (the time of both attempts is reported). 1: certified checks
+  /// throughout.
+  unsigned lazy_factor = 4;
   /// Planner step size in OMPL's state-space distance (0: OMPL's default, 20% of the extent).
   double range = 0.0;
   /// Empty, or one entry per DOF: sampling bounds inside the joint limits. Continuous joints ignore
@@ -117,13 +135,26 @@ struct Plan {
   /// OTG limits used per DOF (m/s or rad/s, m/s² or rad/s², m/s³ or rad/s³).
   std::vector<double> max_velocity, max_acceleration, max_jerk;
   otg::Synchronization synchronization = otg::Synchronization::phase;
+  /// Empty (every leg uses `synchronization`) or one entry per leg h = 1..: the synchronization of
+  /// the OTG leg milestones[h-1] -> milestones[h].
+  std::vector<otg::Synchronization> leg_synchronizations;
+  /// Synchronization of leg h (1-based, as leg_durations[h-1]).
+  otg::Synchronization leg_synchronization(std::size_t h) const {
+    return leg_synchronizations.empty() ? synchronization : leg_synchronizations[h - 1];
+  }
   /// Duration of each OTG leg milestones[h-1] -> milestones[h], h = 1.. (s).
   std::vector<double> leg_durations;
   double executed_duration = 0.0;      ///< sum of leg durations (s)
   double path_length = 0.0;            ///< Euclidean length of the milestone polyline in q (m, rad)
-  double planning_time = 0.0;          ///< OMPL solve (s, wall clock)
-  double simplification_time = 0.0;    ///< path simplification (s)
-  double parameterization_time = 0.0;  ///< velocity assignment + OTG validation (s)
+  double planning_time = 0.0;          ///< OMPL solve, or the direct-segment check (s, wall clock)
+  /// Path simplification and the certification of every final edge (s).
+  double simplification_time = 0.0;
+  /// Lazy-check fallbacks (PlannerOptions::lazy_factor): 0 none; 1 the lazily simplified path
+  /// failed its certification and the OMPL solution was simplified again with certified checks;
+  /// 2 that failed too and the request was planned again with certified checks (all attempts are
+  /// in the times).
+  std::size_t lazy_retries = 0;
+  double parameterization_time = 0.0;  ///< velocity assignment, optimization + OTG validation (s)
   std::size_t shrunk_milestones = 0;   ///< milestones whose heuristic velocity had to be reduced
   std::size_t otg_calculations = 0;    ///< OTG legs computed during validation (incl. retries)
   std::string planner;                 ///< planner name used

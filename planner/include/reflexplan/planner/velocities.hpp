@@ -31,8 +31,11 @@ struct Parameterization {
   std::string message;
   std::vector<Milestone> milestones;  ///< positions as given, validated velocities
   std::vector<double> leg_durations;  ///< s
+  /// Synchronization of each leg (phase, or time where that is shorter and validated).
+  std::vector<otg::Synchronization> leg_synchronizations;
   std::size_t shrunk_milestones = 0;
   std::size_t otg_calculations = 0;
+  std::size_t sweeps = 0;  ///< certified leg sweeps run (incl. rejected candidates)
   bool ok() const { return error == PlanError::none; }
 };
 
