@@ -394,13 +394,14 @@ bool valid_profile(const Profile& p, const Target& target, const DofLimits& l) {
     }
   }
   // The end state: within 1e-8 of the largest position magnitude along the profile (what doubles
-  // resolve), and no more than rounding of the profile's own scale, so that
-  // a near miss of a tiny motion is not taken for a solution.
+  // resolve), and no more than rounding of the profile's own scale, so that a near miss of a tiny
+  // motion is not taken for a solution. The 1e-12·magnitude term admits what a start state carries
+  // from a longer motion before it (a short remainder cannot correct the rounding of its past).
   if (std::abs(s.acceleration) > 1e-10) return false;
   if (std::abs(s.velocity - target.velocity) > 1e-8 * std::max(1.0, std::abs(target.velocity))) return false;
   if (target.check_position) {
     const double miss = std::abs(s.position - target.position);
-    if (miss > 1e-8 * std::max(1.0, magnitude) || miss > 1e-11 * span + 1e-14 * magnitude + 1e-300) {
+    if (miss > 1e-8 * std::max(1.0, magnitude) || miss > 1e-11 * span + 1e-12 * magnitude + 1e-300) {
       return false;
     }
   }

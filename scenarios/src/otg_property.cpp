@@ -51,7 +51,9 @@ std::string check_problem(const otg::Input& in, Random& random, const PropertyOp
   double horizon = T;
   if (in.synchronization == otg::Synchronization::none) {
     for (std::size_t i = 0; i < in.dofs(); ++i) {
-      if (in.enabled[i] && traj.min_durations[i] > 0) horizon = std::min(horizon, traj.min_durations[i]);
+      // (One already on its target with a target velocity leaves it at once.)
+      const bool moves_on = traj.min_durations[i] > 0 || in.target_velocity[i] != 0.0;
+      if (in.enabled[i] && moves_on) horizon = std::min(horizon, traj.min_durations[i]);
     }
   }
   for (int k = 0; k < o.consistency_points && horizon > 0; ++k) {

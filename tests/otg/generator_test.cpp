@@ -167,7 +167,7 @@ TEST(OtgGenerator, RecalculationEveryCycleDoesNotDrift) {
         }
         return {};
       },
-      0.095);
+      0.0875);
 }
 
 // Runs the generator from `in`; at cycle `switch_cycle` replaces the target (and/or limits) by

@@ -35,7 +35,7 @@ TEST(OtgProperty, RuckigFamilyAllOptions) {
       [](std::uint64_t, scenarios::Random& r) {
         return family_check(Family::ruckig, scenarios::RandomOptions::all(), {}, r);
       },
-      0.00144);
+      0.00114);
 }
 
 TEST(OtgProperty, BookFamilyAllOptions) {
@@ -44,7 +44,7 @@ TEST(OtgProperty, BookFamilyAllOptions) {
       [](std::uint64_t, scenarios::Random& r) {
         return family_check(Family::book, scenarios::RandomOptions::all(), {}, r);
       },
-      0.00017);
+      0.00014);
 }
 
 TEST(OtgProperty, EdgeFamilyAllOptions) {
@@ -53,7 +53,7 @@ TEST(OtgProperty, EdgeFamilyAllOptions) {
       [](std::uint64_t, scenarios::Random& r) {
         return family_check(Family::edge, scenarios::RandomOptions::all(), {}, r);
       },
-      0.0019);
+      0.00124);
 }
 
 // The families exactly as the issue describes them (time synchronization, position interface).
@@ -64,7 +64,7 @@ TEST(OtgProperty, FamiliesPlain) {
         const Family f = i % 3 == 0 ? Family::ruckig : i % 3 == 1 ? Family::book : Family::edge;
         return family_check(f, {}, {}, r);
       },
-      0.0005);
+      0.00042);
 }
 
 // Memorylessness: a fresh calculation from any state on the trajectory reproduces its rest.
@@ -79,7 +79,7 @@ TEST(OtgProperty, RecalculationReproducesTrajectory) {
         const Family f = i % 3 == 0 ? Family::ruckig : i % 3 == 1 ? Family::book : Family::edge;
         return family_check(f, scenarios::RandomOptions::all(), po, r);
       },
-      0.019);
+      0.018);
 }
 
 // Rest-to-rest, symmetric limits: the textbook closed form of the time-optimal duration.
