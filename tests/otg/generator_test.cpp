@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "reflexplan/otg/calculator.hpp"
 #include "reflexplan/otg/generator.hpp"
@@ -132,12 +133,24 @@ TEST(OtgGenerator, RecalculationEveryCycleDoesNotDrift) {
         if (!std::isfinite(first.duration)) return scenarios::failure_line(in, "duration not finite");
         const double dt = cycle_for(first.duration, 200);
         std::vector<double> p(in.dofs()), v(in.dofs()), a(in.dofs());
-        for (long long k = 1; (k - 1) * dt < first.duration; ++k) {
+        // Up to the last cycle before the end: at the end itself the state is the target up to
+        // rounding, and a target velocity makes "just past it" a different problem (come back).
+        const double end = first.duration - 1e-9 * std::max(1.0, first.duration);
+        // The conditioning floor of a recalculation: a state is known to rounding (velocity to about
+        // eps·V), and where the remaining profile's arcs end together (e.g. the last cycles) the
+        // remaining time depends on the square root of that: δt ≈ sqrt(8·eps·V/J). 1e-9 applies on top.
+        double t_floor = 0.0;
+        for (std::size_t d = 0; d < in.dofs(); ++d) {
+          if (!in.enabled[d]) continue;
+          const double V = std::max(in.max_velocity[d], -in.min_velocity_of(d));
+          t_floor = std::max(t_floor, std::sqrt(8 * std::numeric_limits<double>::epsilon() * V / in.max_jerk[d]));
+        }
+        for (long long k = 1; (k - 1) * dt < end; ++k) {
           if (otg::is_error(otg::calculate(in, fresh, &reason))) {
             return scenarios::failure_line(original, fmt("cycle %.0f: ", k) + reason);
           }
           const double elapsed = (k - 1) * dt;
-          if (!close(fresh.duration + elapsed, first.duration, 1e-9)) {
+          if (std::abs(fresh.duration + elapsed - first.duration) > 1e-9 * std::max(1.0, first.duration) + t_floor) {
             return scenarios::failure_line(
                 original, fmt("cycle %.0f: remaining duration %.17g + elapsed %.17g != %.17g", k, fresh.duration,
                               elapsed, first.duration));
@@ -155,8 +168,13 @@ TEST(OtgGenerator, RecalculationEveryCycleDoesNotDrift) {
           first.at_time(k * dt, p, v, a);
           for (std::size_t d = 0; d < in.dofs(); ++d) {
             if (!in.enabled[d] || !close(first.min_durations[d], first.duration, 1e-9)) continue;
-            if (!close(in.current_position[d], p[d], 1e-9) || !close(in.current_velocity[d], v[d], 1e-9) ||
-                !close(in.current_acceleration[d], a[d], 1e-9)) {
+            // What the floor δt of the finish instant moves: p by V·δt, v by A·δt, a by J·δt.
+            const double V = std::max(in.max_velocity[d], -in.min_velocity_of(d));
+            const double A = std::max(in.max_acceleration[d], -in.min_acceleration_of(d));
+            const double J = in.max_jerk[d];
+            if (std::abs(in.current_position[d] - p[d]) > 1e-9 * std::max(1.0, std::abs(p[d])) + V * t_floor ||
+                std::abs(in.current_velocity[d] - v[d]) > 1e-9 * std::max(1.0, std::abs(v[d])) + A * t_floor ||
+                std::abs(in.current_acceleration[d] - a[d]) > 1e-9 * std::max(1.0, std::abs(a[d])) + J * t_floor) {
               return scenarios::failure_line(
                   original,
                   "DOF " + std::to_string(d) +
@@ -167,7 +185,7 @@ TEST(OtgGenerator, RecalculationEveryCycleDoesNotDrift) {
         }
         return {};
       },
-      0.0875);
+      0.02);
 }
 
 // Runs the generator from `in`; at cycle `switch_cycle` replaces the target (and/or limits) by
