@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <nlohmann/json.hpp>
 
 #include "reflexplan/otg/calculator.hpp"
@@ -56,6 +57,15 @@ std::string check_problem(const otg::Input& in, Random& random, const PropertyOp
       if (in.enabled[i] && moves_on) horizon = std::min(horizon, traj.min_durations[i]);
     }
   }
+  // The conditioning floor of a recalculation: the state at t is known to rounding (velocity to
+  // about eps·V), and where arcs of the remaining profile end together the remaining time depends on
+  // the square root of that error: δt ≈ sqrt(8·eps·V/J).
+  double t_floor = 0.0;
+  for (std::size_t i = 0; i < in.dofs(); ++i) {
+    if (!in.enabled[i]) continue;
+    const double V = std::max(in.max_velocity[i], -in.min_velocity_of(i));
+    t_floor = std::max(t_floor, std::sqrt(8 * std::numeric_limits<double>::epsilon() * V / in.max_jerk[i]));
+  }
   for (int k = 0; k < o.consistency_points && horizon > 0; ++k) {
     const double t = random.uniform(0.0, horizon);
     const otg::Input mid = state_at(in, traj, t);
@@ -64,7 +74,8 @@ std::string check_problem(const otg::Input& in, Random& random, const PropertyOp
     if (otg::is_error(rr)) {
       return "[consistency] calculate from the state at t=" + num(t) + " failed: " + otg::to_string(rr) + ": " + reason;
     }
-    if (!close(rest.duration, T - t, o.check.time_tolerance) && !close(rest.duration + t, T, o.check.time_tolerance)) {
+    if (!close(rest.duration, T - t, o.check.time_tolerance) && !close(rest.duration + t, T, o.check.time_tolerance) &&
+        std::abs(rest.duration + t - T) > t_floor) {
       return "[consistency] from the state at t=" + num(t) + " the duration is " + num(rest.duration) + ", expected " +
              num(T - t) + " (drift " + num(rest.duration + t - T) + ")";
     }
@@ -84,7 +95,12 @@ std::string check_problem(const otg::Input& in, Random& random, const PropertyOp
         for (std::size_t i = 0; i < n; ++i) {
           if (!in.enabled[i] || !close(traj.min_durations[i], T, o.check.time_tolerance)) continue;
           const double tol = o.check.evaluation_tolerance;
-          if (!close(p1[i], p0[i], tol) || !close(v1[i], v0[i], tol) || !close(a1[i], a0[i], tol)) {
+          // Plus the representational floor of a time t into the motion (as in check_trajectory):
+          // positions are known to about eps·V·t, which dominates for motions of days and more.
+          const double V = std::max(in.max_velocity[i], -in.min_velocity_of(i));
+          const double p_floor = 4 * std::numeric_limits<double>::epsilon() * V * (t + tau);
+          if (std::abs(p1[i] - p0[i]) > tol * std::max(1.0, std::abs(p0[i])) + p_floor || !close(v1[i], v0[i], tol) ||
+              !close(a1[i], a0[i], tol)) {
             return "[strict-consistency] recalculated at t=" + num(t) + ", DOF " + std::to_string(i) +
                    " at t=" + num(t + tau) + " is (" + num(p1[i]) + ", " + num(v1[i]) + ", " + num(a1[i]) +
                    "), first trajectory (" + num(p0[i]) + ", " + num(v0[i]) + ", " + num(a0[i]) + ")";

@@ -35,7 +35,7 @@ TEST(OtgProperty, RuckigFamilyAllOptions) {
       [](std::uint64_t, scenarios::Random& r) {
         return family_check(Family::ruckig, scenarios::RandomOptions::all(), {}, r);
       },
-      0.00114);
+      0.0008);
 }
 
 TEST(OtgProperty, BookFamilyAllOptions) {
@@ -53,7 +53,7 @@ TEST(OtgProperty, EdgeFamilyAllOptions) {
       [](std::uint64_t, scenarios::Random& r) {
         return family_check(Family::edge, scenarios::RandomOptions::all(), {}, r);
       },
-      0.00124);
+      0.00097);
 }
 
 // The families exactly as the issue describes them (time synchronization, position interface).
@@ -79,7 +79,7 @@ TEST(OtgProperty, RecalculationReproducesTrajectory) {
         const Family f = i % 3 == 0 ? Family::ruckig : i % 3 == 1 ? Family::book : Family::edge;
         return family_check(f, scenarios::RandomOptions::all(), po, r);
       },
-      0.018);
+      0.00575);
 }
 
 // Rest-to-rest, symmetric limits: the textbook closed form of the time-optimal duration.
