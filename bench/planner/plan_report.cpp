@@ -123,6 +123,12 @@ int main(int argc, char** argv) {
       t_par_h.push_back(std::chrono::duration<double>(t2 - t1).count());
       t_par_o.push_back(std::chrono::duration<double>(t3 - t2).count());
       verts.push_back(static_cast<double>(path.size()));
+      if (std::getenv("PRINT_PATH"))
+        for (const auto& v : path) {
+          std::printf("   q =");
+          for (double x : v) std::printf(" %7.3f", x);
+          std::printf("\n");
+        }
       std::string edges;
       for (std::size_t k = 1; k < path.size(); ++k) {
         double l = 0;

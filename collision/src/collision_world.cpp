@@ -215,6 +215,28 @@ struct Body {
   Eigen::Vector3d bound_centre = Eigen::Vector3d::Zero();
   Eigen::Vector3d bound_half = Eigen::Vector3d::Zero();
   Eigen::Isometry3d X_GW = Eigen::Isometry3d::Identity();  // world -> geometry frame at the last query
+  Eigen::Isometry3d X_WG = Eigen::Isometry3d::Identity();  // its inverse
+
+  // World-frame box around the bounding shape grown by `pad` (exact for boxes, spheres and
+  // cylinders; FCL's object AABBs are sphere-based and looser when rotated).
+  fcl::AABBd padded_box(double pad) const {
+    const Eigen::Matrix3d& R = X_WG.linear();
+    const Eigen::Vector3d c = X_WG * bound_centre;
+    Eigen::Vector3d h;
+    if (bound_kind == 1) {
+      h = Eigen::Vector3d::Constant(bound_half.x() + pad);
+    } else if (bound_kind == 2) {
+      const double r = bound_half.x() + pad, hz = bound_half.z() + pad;
+      for (int a = 0; a < 3; ++a) {
+        const double z = std::abs(R(a, 2));
+        h[a] = z * hz + r * std::sqrt(std::max(0.0, 1.0 - z * z));
+      }
+    } else {
+      h = R.cwiseAbs() * (bound_half + Eigen::Vector3d::Constant(pad));
+    }
+    h.array() += 1e-9;  // rounding
+    return fcl::AABBd(c - h, c + h);
+  }
 
   // Lower bound on the distance from the (unpadded) body to a cube of edge `size` at c_W.
   double distance_lower_bound(const Eigen::Vector3d& c_W, double size) const {
@@ -453,6 +475,7 @@ void CollisionWorld::update_poses(std::span<const double> q) {
   model_->forward_kinematics(q, X_WL_);
   for (Body& b : impl_->bodies) {
     const fcl::Transform3d X = X_WL_[static_cast<std::size_t>(b.link)] * b.X_LG;
+    b.X_WG = X;
     b.X_GW = X.inverse(Eigen::Isometry);
     b.raw->setTransform(X);
     b.raw->computeAABB();
@@ -508,11 +531,7 @@ CollisionReport CollisionWorld::check_environment(std::span<const double> q) {
   for (const Body& b : impl_->bodies) {
     if (impl_->map_object) {
       // Broad phase: occupied leaves overlapping the (padded) body box. None -> no contact.
-      fcl::AABBd box = b.env->getAABB();
-      if (b.is_mesh) {
-        box.min_ -= Eigen::Vector3d::Constant(pad);
-        box.max_ += Eigen::Vector3d::Constant(pad);
-      }
+      const fcl::AABBd box = b.padded_box(pad);
       bool hit = false;
       if (b.is_mesh) {
         // Narrow phase per voxel: mesh vs voxel cube, "distance < padding".

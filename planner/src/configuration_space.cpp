@@ -147,7 +147,9 @@ bool segment_free(collision::CollisionWorld& world, std::span<const double> a, s
     for (std::size_t j = 0; j < a.size(); ++j) q[j] = a[j] + s * (b[j] - a[j]);
     return !world.check(q).collision();
   };
-  if (!sample_free(intervals) || !sample_free(0)) return false;
+  // Sample 0 is `a`, valid in every use (OMPL's contract for the first state of a motion; a vertex
+  // of a valid path in the simplification), so it is not checked again.
+  if (!sample_free(intervals)) return false;
   for (std::size_t stride = top; stride >= 1; stride /= 2) {
     for (std::size_t i = stride; i < intervals; i += stride) {
       if (stride != top && i % (2 * stride) == 0) continue;  // visited at a coarser level

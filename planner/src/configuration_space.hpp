@@ -70,7 +70,8 @@ class CertifiedMotionValidator : public ompl::base::MotionValidator {
 };
 
 /// The certified straight-segment check of CollisionWorld::check_segment (the same samples),
-/// visited coarse to fine; `q` is scratch space. True when free. `coarseness` k > 1: samples k
+/// visited coarse to fine; `q` is scratch space; `a` must be valid (it is not checked again, as in
+/// OMPL's motion validators). True when free. `coarseness` k > 1: samples k
 /// times farther apart (a fast, uncertified pre-check for lazy planning).
 bool segment_free(collision::CollisionWorld& world, std::span<const double> a, std::span<const double> b,
                   std::vector<double>& q, unsigned coarseness = 1);

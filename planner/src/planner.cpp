@@ -236,6 +236,7 @@ PlanOutcome Planner::plan_path_once(std::span<const double> from, std::span<cons
     LogLevelGuard quiet(ompl::msg::LOG_NONE);  // re-seeding after earlier plans is intended
     ompl::RNG::setSeed(options.seed);
   }
+  const auto t0 = Clock::now();  // planning time: OMPL set-up and solve (or the direct segment)
   auto si = std::make_shared<ob::SpaceInformation>(cs.space());
   si->setStateValidityChecker(std::make_shared<detail::WorldValidityChecker>(si, cs, world_));
   const unsigned coarse = std::max(1u, options.lazy_factor);
@@ -244,11 +245,10 @@ PlanOutcome Planner::plan_path_once(std::span<const double> from, std::span<cons
   std::string certification_failure;
   si->setup();
 
-  const auto t0 = Clock::now();
   std::vector<std::vector<double>> raw;
   // The straight segment first: when it is free, OMPL is not needed.
   std::vector<double> direct_scratch;
-  if (options.try_direct && detail::segment_free(world_, from_q, goal_q, direct_scratch)) {
+  if (options.try_direct && world_.is_valid(from_q) && detail::segment_free(world_, from_q, goal_q, direct_scratch)) {
     raw = {from_q, goal_q};
     out.plan.planning_time = seconds_since(t0);
     path = raw;

@@ -146,7 +146,7 @@ struct Plan {
   std::vector<double> leg_durations;
   double executed_duration = 0.0;      ///< sum of leg durations (s)
   double path_length = 0.0;            ///< Euclidean length of the milestone polyline in q (m, rad)
-  double planning_time = 0.0;          ///< OMPL solve, or the direct-segment check (s, wall clock)
+  double planning_time = 0.0;          ///< OMPL set-up and solve, or the direct-segment check (s, wall clock)
   /// Path simplification and the certification of every final edge (s).
   double simplification_time = 0.0;
   /// Lazy-check fallbacks (PlannerOptions::lazy_factor): 0 none; 1 the lazily simplified path
