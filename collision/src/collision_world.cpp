@@ -255,6 +255,7 @@ struct Body {
     }
     return d - 0.5 * std::sqrt(3.0) * size;
   }
+  bool in_self_pair = false;     // some self pair includes this body
   std::unique_ptr<Object> raw;   // unpadded, for clearance and mesh padding by distance
   std::unique_ptr<Object> env;   // grown by padding (== raw for meshes / zero padding)
   std::unique_ptr<Object> self;  // grown by self_padding
@@ -418,6 +419,7 @@ CollisionWorld::CollisionWorld(std::shared_ptr<const RobotModel> model, const Co
       const int la = impl_->bodies[i].link, lb = impl_->bodies[k].link;
       if (la != lb && !acm_->allowed(static_cast<std::size_t>(la), static_cast<std::size_t>(lb)))
         impl_->self_pairs.emplace_back(static_cast<int>(i), static_cast<int>(k));
+        impl_->bodies[i].in_self_pair = impl_->bodies[k].in_self_pair = true;
     }
 }
 
@@ -477,14 +479,13 @@ void CollisionWorld::update_poses(std::span<const double> q) {
     const fcl::Transform3d X = X_WL_[static_cast<std::size_t>(b.link)] * b.X_LG;
     b.X_WG = X;
     b.X_GW = X.inverse(Eigen::Isometry);
+    // AABBs only where a query reads them: env (obstacles; == raw for meshes), self for bodies in
+    // a self pair; unpadded ones are computed on demand (clearance, mesh self pairs).
     b.raw->setTransform(X);
-    b.raw->computeAABB();
-    if (b.env.get() != b.raw.get()) {
-      b.env->setTransform(X);
-      b.env->computeAABB();
-    }
+    if (b.env.get() != b.raw.get()) b.env->setTransform(X);
+    b.env->computeAABB();
     b.self->setTransform(X);
-    b.self->computeAABB();
+    if (b.in_self_pair) b.self->computeAABB();
   }
 }
 
@@ -493,6 +494,8 @@ namespace {
 // Self-collision test of two bodies with the world's self padding.
 bool self_pair_hit(const Body& a, const Body& b, double self_padding) {
   if ((a.is_mesh || b.is_mesh) && self_padding > 0.0) {
+    a.raw->computeAABB();
+    b.raw->computeAABB();
     fcl::AABBd box = a.raw->getAABB();
     box.min_ -= Eigen::Vector3d::Constant(2.0 * self_padding);
     box.max_ += Eigen::Vector3d::Constant(2.0 * self_padding);
@@ -592,6 +595,7 @@ CollisionReport CollisionWorld::check_environment(std::span<const double> q) {
 
 Clearance CollisionWorld::clearance(std::span<const double> q) {
   update_poses(q);
+  for (Body& b : impl_->bodies) b.raw->computeAABB();
   Clearance best;
   best.distance = std::numeric_limits<double>::infinity();
   const auto consider = [&](const Body& b, const Object& env, int obstacle) {
