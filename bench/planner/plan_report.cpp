@@ -1,6 +1,10 @@
 // Per-seed report of the shipped planning scenes (tests/planner/scenes.hpp): path vertices, edge
 // lengths, executed durations of stop-and-go, the heuristic and the optimized velocity vectors,
-// planning / simplification / parameterization times. Usage: plan_report [SEEDS] [SCENE...]
+// planning / simplification / parameterization times, the duration lower bound, collision checks.
+// Usage: plan_report [SEEDS] [SCENE...] (scenes 0 arm, 1 base, 2 drone, 3 mobile manipulator), or
+// plan_report --checks (mean cost of one collision check at random configurations).
+// Environment: PLAN_RANGE, PLAN_PLANNER, PLAN_LAZY (PlannerOptions range, planner, lazy_factor),
+// OPT_SYNC (per-leg synchronization on), OPT_PASSES (optimization passes), PRINT_PATH.
 #include <algorithm>
 #include <chrono>
 #include <ctime>
@@ -80,7 +84,7 @@ int main(int argc, char** argv) {
     planner::VelocityOptions stop, heur, opt;
     stop.enabled = false;
     heur.optimize = false;
-    if (std::getenv("OPT_NOSYNC")) opt.per_leg_synchronization = false;
+    if (std::getenv("OPT_SYNC")) opt.per_leg_synchronization = true;
     if (const char* r = std::getenv("OPT_PASSES")) opt.optimization_passes = static_cast<unsigned>(std::atoi(r));
     std::vector<double> r_lb, t_cpu, r_heur, r_opt, t_plan, t_simp, t_par_h, t_par_o, verts;
     std::printf("== %s\n", s.name.c_str());
