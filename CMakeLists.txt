@@ -34,11 +34,3 @@ endif()
 if(REFLEXPLAN_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
-
-# The planner tests and benchmark build their scenes from the shipped scenario files
-# (tests/planner/scenes.hpp loads scenarios/planning/*.yaml with reflexplan_scenarios).
-foreach(target test_planner bench_planner)
-  if(TARGET ${target})
-    target_link_libraries(${target} PRIVATE reflexplan::scenarios)
-  endif()
-endforeach()

@@ -1,6 +1,8 @@
 # Tests of reflexplan_planner (label "planner").
 add_executable(test_planner test_planner.cpp test_planner_cases.cpp)
-target_link_libraries(test_planner PRIVATE reflexplan_planner reflexplan_collision reflexplan_maps GTest::gtest_main)
+# The scenes come from the shipped scenario files (scenes.hpp loads them with reflexplan_scenarios).
+target_link_libraries(test_planner PRIVATE reflexplan_planner reflexplan_collision reflexplan_maps reflexplan_scenarios
+                                           GTest::gtest_main)
 target_compile_options(test_planner PRIVATE -Wno-restrict)  # GCC 12 false positive (bug 105651)
 target_compile_definitions(test_planner PRIVATE REFLEXPLAN_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../..")
 gtest_discover_tests(test_planner PROPERTIES LABELS "planner" DISCOVERY_TIMEOUT 60)

@@ -12,6 +12,7 @@
 #include "reflexplan/planner/json.hpp"
 #include "reflexplan/planner/planner.hpp"
 #include "scenes.hpp"
+#include "support/seed.hpp"
 
 namespace reflexplan::test {
 namespace {
@@ -21,9 +22,8 @@ using planner::PlanError;
 using planner::PlannerOptions;
 using planner::StartState;
 
-std::uint32_t test_seed(std::uint32_t fallback) {
-  if (const char* s = std::getenv("REFLEXPLAN_TEST_SEED")) return static_cast<std::uint32_t>(std::strtoul(s, nullptr, 10));
-  return fallback;
+std::uint32_t seed_or(std::uint32_t fallback) {
+  return static_cast<std::uint32_t>(test_seed(fallback));
 }
 
 PlannerOptions options_for(const Scene& s, std::uint32_t seed) {
@@ -36,10 +36,14 @@ PlannerOptions options_for(const Scene& s, std::uint32_t seed) {
 
 Scene make_scene(int which, double padding) {
   switch (which) {
-    case 0: return arm_over_table(padding);
-    case 1: return base_through_room(padding);
-    case 2: return drone_in_geb079(padding);
-    default: return mobile_manipulator_reach(padding);
+    case 0:
+      return arm_over_table(padding);
+    case 1:
+      return base_through_room(padding);
+    case 2:
+      return drone_in_geb079(padding);
+    default:
+      return mobile_manipulator_reach(padding);
   }
 }
 
@@ -59,7 +63,8 @@ std::string check_execution(const planner::Plan& plan, collision::CollisionWorld
       const auto& l = m.limits()[j];
       const double tol = 1e-9;
       if (p[j] < l.lower - tol || p[j] > l.upper + tol)
-        return "t = " + std::to_string(t) + ": joint " + m.dof_names()[j] + " at " + std::to_string(p[j]) + " outside its limits";
+        return "t = " + std::to_string(t) + ": joint " + m.dof_names()[j] + " at " + std::to_string(p[j]) +
+               " outside its limits";
       if (std::abs(v[j]) > plan.max_velocity[j] * (1 + 1e-6) + 1e-9)
         return "t = " + std::to_string(t) + ": joint " + m.dof_names()[j] + " velocity " + std::to_string(v[j]);
       if (std::abs(a[j]) > plan.max_acceleration[j] * (1 + 1e-6) + 1e-9)
@@ -71,12 +76,14 @@ std::string check_execution(const planner::Plan& plan, collision::CollisionWorld
   return "";
 }
 
-double angle_distance(double a, double b) { return std::abs(std::remainder(a - b, 2.0 * std::numbers::pi)); }
+double angle_distance(double a, double b) {
+  return std::abs(std::remainder(a - b, 2.0 * std::numbers::pi));
+}
 
 class ShippedScenes : public ::testing::TestWithParam<int> {};
 
 TEST_P(ShippedScenes, PlanSucceedsAndOneMillisecondExecutionIsSafe) {
-  const std::uint32_t seed = test_seed(3);
+  const std::uint32_t seed = seed_or(3);
   SCOPED_TRACE("seed = " + std::to_string(seed) + " (set REFLEXPLAN_TEST_SEED to reproduce)");
   Scene s = make_scene(GetParam(), GetParam() == 0 ? 0.01 : GetParam() == 2 ? 0.03 : 0.02);
   Scene truth = make_scene(GetParam(), 0.0);  // the true, unpadded geometry
@@ -110,10 +117,11 @@ TEST_P(ShippedScenes, PlanSucceedsAndOneMillisecondExecutionIsSafe) {
       EXPECT_NEAR(v[j], plan.milestones[h].velocity[j], 1e-7) << "milestone " << h << " dof " << j;
     }
   }
-  std::printf("[ scene    ] %s: %zu milestones, executed %.3f s, path %.3f, planning %.1f ms, simplification %.1f ms, "
-              "parameterization %.1f ms, shrunk %zu\n",
-              s.name.c_str(), plan.milestones.size(), plan.executed_duration, plan.path_length, 1e3 * plan.planning_time,
-              1e3 * plan.simplification_time, 1e3 * plan.parameterization_time, plan.shrunk_milestones);
+  std::printf(
+      "[ scene    ] %s: %zu milestones, executed %.3f s, path %.3f, planning %.1f ms, simplification %.1f ms, "
+      "parameterization %.1f ms, shrunk %zu\n",
+      s.name.c_str(), plan.milestones.size(), plan.executed_duration, plan.path_length, 1e3 * plan.planning_time,
+      1e3 * plan.simplification_time, 1e3 * plan.parameterization_time, plan.shrunk_milestones);
 }
 
 INSTANTIATE_TEST_SUITE_P(Planner, ShippedScenes, ::testing::Values(0, 1, 2, 3));

@@ -12,6 +12,7 @@
 #include "reflexplan/planner/json.hpp"
 #include "reflexplan/planner/planner.hpp"
 #include "scenes.hpp"
+#include "support/seed.hpp"
 
 namespace reflexplan::test {
 namespace {
@@ -21,8 +22,7 @@ using planner::PlanError;
 using planner::PlannerOptions;
 
 std::uint32_t env_seed(std::uint32_t fallback) {
-  if (const char* s = std::getenv("REFLEXPLAN_TEST_SEED")) return static_cast<std::uint32_t>(std::strtoul(s, nullptr, 10));
-  return fallback;
+  return static_cast<std::uint32_t>(test_seed(std::uint64_t{fallback}));
 }
 
 PlannerOptions options_for(const Scene& s, std::uint32_t seed) {
@@ -91,7 +91,8 @@ TEST(Planner, EveryNamedPlannerSolvesTheDroneScene) {
     const auto out = p.plan({s.start, {}, {}}, s.goal, o);
     ASSERT_TRUE(out.ok()) << planner::to_string(out.error) << ": " << out.message;
     EXPECT_EQ(out.plan.planner, name);
-    std::printf("[ planner  ] %-16s planning %.1f ms, %zu milestones, executed %.3f s\n", name.c_str(), 1e3 * out.plan.planning_time, out.plan.milestones.size(), out.plan.executed_duration);
+    std::printf("[ planner  ] %-16s planning %.1f ms, %zu milestones, executed %.3f s\n", name.c_str(),
+                1e3 * out.plan.planning_time, out.plan.milestones.size(), out.plan.executed_duration);
     EXPECT_EQ(first_collision(out.plan, *truth.world), "");
   }
 }
@@ -171,7 +172,8 @@ TEST(Planner, VelocityVectorsBeatStopAndGoOnTheSamePath) {
   for (double d : with.leg_durations) t_with += d;
   for (double d : without.leg_durations) t_without += d;
   EXPECT_LT(t_with, t_without);
-  std::printf("[ ratio    ] velocity vectors %.3f s / stop-and-go %.3f s = %.3f\n", t_with, t_without, t_with / t_without);
+  std::printf("[ ratio    ] velocity vectors %.3f s / stop-and-go %.3f s = %.3f\n", t_with, t_without,
+              t_with / t_without);
   for (const auto& m : without.milestones)
     for (double v : m.velocity) EXPECT_EQ(v, 0.0);
   // Stop-and-go legs lie on the edges.
@@ -319,7 +321,8 @@ TEST(Planner, LazyChecksEndInCertifiedEdges) {
       ASSERT_TRUE(out.ok()) << out.message;
       if (lazy == 1) EXPECT_EQ(out.plan.lazy_retries, 0u);
       fallbacks += out.plan.lazy_retries > 0 ? 1 : 0;
-      for (std::size_t k = 1; k < path.size(); ++k) EXPECT_TRUE(s.world->check_segment(path[k - 1], path[k]).collision_free);
+      for (std::size_t k = 1; k < path.size(); ++k)
+        EXPECT_TRUE(s.world->check_segment(path[k - 1], path[k]).collision_free);
       // Repeatable, fallbacks included.
       std::vector<std::vector<double>> again;
       ASSERT_TRUE(p.plan_path(s.start, s.goal, o, again).ok());

@@ -1,7 +1,7 @@
 // Cheap fuzzing of the scenario loader: random mutations of a valid scenario (characters deleted,
 // inserted, replaced, duplicated; lines deleted, duplicated, swapped) must give either a valid
 // scenario or a ScenarioError naming the file — never a crash, a hang or any other exception.
-// Seed: REFLEXPLAN_SEED (printed); iterations: REFLEXPLAN_FUZZ_ITERATIONS (default 3000).
+// Seed: REFLEXPLAN_TEST_SEED (printed); iterations: REFLEXPLAN_FUZZ_ITERATIONS (default 3000).
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -12,6 +12,7 @@
 
 #include "reflexplan/scenarios/scenario.hpp"
 #include "scenario_text.hpp"
+#include "support/seed.hpp"
 
 namespace {
 
@@ -103,9 +104,9 @@ std::string mutate(std::string text, std::mt19937_64& rng) {
 }
 
 TEST(ScenarioFuzz, MutatedFilesGiveAScenarioOrAScenarioError) {
-  const std::uint64_t seed = env_or("REFLEXPLAN_SEED", 20261214);
+  const std::uint64_t seed = test_seed(20261214);
   const std::uint64_t iterations = env_or("REFLEXPLAN_FUZZ_ITERATIONS", 3000);
-  std::printf("scenario fuzz: REFLEXPLAN_SEED=%llu, %llu iterations\n", static_cast<unsigned long long>(seed),
+  std::printf("scenario fuzz: REFLEXPLAN_TEST_SEED=%llu, %llu iterations\n", static_cast<unsigned long long>(seed),
               static_cast<unsigned long long>(iterations));
   std::mt19937_64 rng(seed);
   std::size_t valid = 0, errors = 0;
@@ -127,11 +128,11 @@ TEST(ScenarioFuzz, MutatedFilesGiveAScenarioOrAScenarioError) {
       ASSERT_NE(std::string(e.what()).find(e.file()), std::string::npos);
       ASSERT_FALSE(e.file().empty());
     } catch (const std::exception& e) {
-      FAIL() << "iteration " << i << " (REFLEXPLAN_SEED=" << seed << "): unexpected exception: " << e.what()
+      FAIL() << "iteration " << i << " (REFLEXPLAN_TEST_SEED=" << seed << "): unexpected exception: " << e.what()
              << "\n--- text ---\n"
              << text;
     } catch (...) {
-      FAIL() << "iteration " << i << " (REFLEXPLAN_SEED=" << seed << "): unexpected non-standard exception"
+      FAIL() << "iteration " << i << " (REFLEXPLAN_TEST_SEED=" << seed << "): unexpected non-standard exception"
              << "\n--- text ---\n"
              << text;
     }
