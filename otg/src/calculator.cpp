@@ -228,12 +228,30 @@ Result calculate(const Input& in, Trajectory& traj, std::string* reason) {
   }
 
   // The synchronization time: the smallest duration >= every minimum that no DOF blocks.
+  //
+  // An interval that begins at the DOF's own minimum comes from the rule that an even number of
+  // Step 1 solutions means an isolated fastest one; it can also mean a solution Step 1 missed near
+  // the minimum (e.g. a state on the last arc of a profile, whose minimum is known only to the
+  // square root of its rounding). There a direct Step 2 attempt decides: a valid profile of the
+  // duration proves the duration is not blocked.
+  auto reachable = [&](std::size_t i, double T) {
+    if (velocity_interface) return false;
+    Profile probe;
+    return detail::fixed_time_position(state_of(in, i), in.target_position[i], in.target_velocity[i], limits_of(in, i),
+                                       T, probe);
+  };
   for (bool moved = true; moved;) {
     moved = false;
     for (std::size_t i = 0; i < n; ++i) {
-      const BlockedIntervals& b = traj.blocked_intervals[i];
+      BlockedIntervals& b = traj.blocked_intervals[i];
       for (std::size_t k = 0; k < b.count; ++k) {
         if (b.blocks(t_sync) && t_sync > b.intervals[k].begin && t_sync < b.intervals[k].end) {
+          const bool from_minimum =
+              std::abs(b.intervals[k].begin - traj.min_durations[i]) <= 1e-12 * std::max(1.0, t_sync);
+          if (from_minimum && reachable(i, t_sync)) {
+            b.intervals[k].begin = t_sync;  // reported as known: blocked, if at all, only after t_sync
+            continue;
+          }
           t_sync = b.intervals[k].end;
           moved = true;
         }

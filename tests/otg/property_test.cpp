@@ -13,6 +13,7 @@
 
 #include "reflexplan/otg/calculator.hpp"
 #include "reflexplan/scenarios/otg_check.hpp"
+#include "reflexplan/scenarios/otg_json.hpp"
 #include "test_support.hpp"
 
 namespace {
@@ -35,7 +36,7 @@ TEST(OtgProperty, RuckigFamilyAllOptions) {
       [](std::uint64_t, scenarios::Random& r) {
         return family_check(Family::ruckig, scenarios::RandomOptions::all(), {}, r);
       },
-      0.0008);
+      0.00064);
 }
 
 TEST(OtgProperty, BookFamilyAllOptions) {
@@ -53,7 +54,7 @@ TEST(OtgProperty, EdgeFamilyAllOptions) {
       [](std::uint64_t, scenarios::Random& r) {
         return family_check(Family::edge, scenarios::RandomOptions::all(), {}, r);
       },
-      0.00097);
+      0.00094);
 }
 
 // The families exactly as the issue describes them (time synchronization, position interface).
@@ -79,7 +80,7 @@ TEST(OtgProperty, RecalculationReproducesTrajectory) {
         const Family f = i % 3 == 0 ? Family::ruckig : i % 3 == 1 ? Family::book : Family::edge;
         return family_check(f, scenarios::RandomOptions::all(), po, r);
       },
-      0.00575);
+      0.0055);
 }
 
 // Rest-to-rest, symmetric limits: the textbook closed form of the time-optimal duration.
@@ -99,6 +100,26 @@ double rest_to_rest_duration(double distance, double v, double a, double j) {
     if (d >= v * t_acc) return d / v + t_acc;
   }
   return 4 * std::cbrt(d / (2 * j));
+}
+
+// A state on the last arc of a synchronized motion (found by the soak): two DOFs can only finish
+// exactly at their minimum or much later (Step 1 reports a blocked interval from the minimum),
+// and the third DOF's minimum is longer by the square-root rounding of its state. The
+// synchronization must not jump to the end of the blocked interval (1.04 s instead of 5.5 ms):
+// Step 2 reaches the slightly longer duration, so it is not blocked.
+TEST(OtgProperty, BlockedIntervalFromTheMinimumIsProbed) {
+  const scenarios::OtgParse parsed = scenarios::parse_otg_input(
+      R"({"dofs": 3, "synchronization": "time", "control_interface": "position", "current_position": [-2.955948248458208, 3.447348121710442, 1.070757200727311], "current_velocity": [0, -0.7644994190947041, 0.6571726829708008], "current_acceleration": [0.7097623631264736, 0, -0.3812472527924011], "target_position": [2.2897024715802585, 3.5479180969923134, 6.0745470842958325], "target_velocity": [-0.18360042186982628, -0.36886775237234803, 0], "max_velocity": [4.043102356242792, 0.5408408788248402, 4.834915293511837], "max_acceleration": [3.7472665370580054, 3.2005236502115255, 7.782649232519486], "max_jerk": [10.497950145945943, 11.036623075037923, 4.757011182142996]})");
+  ASSERT_TRUE(parsed.ok) << parsed.error;
+  const otg::Trajectory first = otg::calculate(parsed.input);
+  const double t = 3.0723116101728358;
+  otg::Input mid = parsed.input;
+  first.at_time(t, mid.current_position, mid.current_velocity, mid.current_acceleration);
+  otg::Trajectory rest(mid.dofs());
+  std::string reason;
+  ASSERT_FALSE(otg::is_error(otg::calculate(mid, rest, &reason))) << reason;
+  EXPECT_NEAR(rest.duration, first.duration - t, 1e-7);
+  EXPECT_EQ(scenarios::check_trajectory(mid, rest), "");
 }
 
 TEST(OtgProperty, RestToRestMatchesClosedForm) {
