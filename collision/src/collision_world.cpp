@@ -1,9 +1,9 @@
 #include "reflexplan/collision/collision_world.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
-#include <algorithm>
 #include <random>
 
 #include <fcl/geometry/bvh/BVH_model.h>
@@ -275,7 +275,8 @@ struct CollisionWorld::Impl {
   // Occupied leaves overlapping [lo, hi] (for_occupied_leaves), with the block mask in front.
   template <typename F, typename S>
   bool occupied_leaves(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, F&& f, S&& skip) {
-    if (!mask && ++map_queries > std::max<std::size_t>(256, tree->size() / 4)) mask = std::make_unique<BlockMask>(*tree);
+    if (!mask && ++map_queries > std::max<std::size_t>(256, tree->size() / 4))
+      mask = std::make_unique<BlockMask>(*tree);
     if (mask && !mask->any(lo, hi)) return false;
     return for_occupied_leaves(*tree, lo, hi, f, skip);
   }
@@ -303,19 +304,25 @@ struct CollisionWorld::Impl {
     return *voxel;
   }
   std::vector<Obstacle> obstacles;
+  std::vector<std::pair<int, std::string>> obstacle_names;  // id, name (may be empty)
   int next_obstacle = 0;
 };
 
 std::string CollisionReport::describe(const RobotModel& model) const {
   const auto link_name = [&](int l) {
-    return l >= 0 && static_cast<std::size_t>(l) < model.link_count() ? "link '" + model.links()[static_cast<std::size_t>(l)].name + "'"
-                                                                     : std::string("link ?");
+    return l >= 0 && static_cast<std::size_t>(l) < model.link_count()
+               ? "link '" + model.links()[static_cast<std::size_t>(l)].name + "'"
+               : std::string("link ?");
   };
   switch (kind) {
-    case ContactKind::kNone: return "no collision";
-    case ContactKind::kSelf: return link_name(link) + " vs " + link_name(other_link);
-    case ContactKind::kMap: return link_name(link) + " vs map";
-    case ContactKind::kObstacle: return link_name(link) + " vs obstacle " + std::to_string(obstacle);
+    case ContactKind::kNone:
+      return "no collision";
+    case ContactKind::kSelf:
+      return link_name(link) + " vs " + link_name(other_link);
+    case ContactKind::kMap:
+      return link_name(link) + " vs map";
+    case ContactKind::kObstacle:
+      return link_name(link) + " vs obstacle " + std::to_string(obstacle);
   }
   return "?";
 }
@@ -357,8 +364,10 @@ CollisionWorld::CollisionWorld(std::shared_ptr<const RobotModel> model, const Co
         b.bound_half = 0.5 * (hi - lo);
       }
       b.raw = std::make_unique<Object>(raw);
-      b.env = std::make_unique<Object>(b.is_mesh || options_.padding == 0.0 ? raw : make_geometry(c.geometry, options_.padding));
-      b.self = std::make_unique<Object>(b.is_mesh || options_.self_padding == 0.0 ? raw : make_geometry(c.geometry, options_.self_padding));
+      b.env = std::make_unique<Object>(
+          b.is_mesh || options_.padding == 0.0 ? raw : make_geometry(c.geometry, options_.padding));
+      b.self = std::make_unique<Object>(
+          b.is_mesh || options_.self_padding == 0.0 ? raw : make_geometry(c.geometry, options_.self_padding));
       impl_->bodies.push_back(std::move(b));
     }
   }
@@ -419,7 +428,7 @@ CollisionWorld::CollisionWorld(std::shared_ptr<const RobotModel> model, const Co
       const int la = impl_->bodies[i].link, lb = impl_->bodies[k].link;
       if (la != lb && !acm_->allowed(static_cast<std::size_t>(la), static_cast<std::size_t>(lb)))
         impl_->self_pairs.emplace_back(static_cast<int>(i), static_cast<int>(k));
-        impl_->bodies[i].in_self_pair = impl_->bodies[k].in_self_pair = true;
+      impl_->bodies[i].in_self_pair = impl_->bodies[k].in_self_pair = true;
     }
 }
 
@@ -438,28 +447,50 @@ void CollisionWorld::set_map(std::shared_ptr<const octomap::OcTree> tree) {
   impl_->map_object = std::make_unique<Object>(impl_->fcl_tree);
 }
 
-int CollisionWorld::add_obstacle(const maps::Primitive& p) {
+int CollisionWorld::add_obstacle(const maps::Primitive& p, std::string name) {
   maps::validate(p, "obstacle");
   GeometryPtr g = std::visit(
       [](const auto& s) -> GeometryPtr {
         using T = std::decay_t<decltype(s)>;
-        if constexpr (std::is_same_v<T, maps::Box>) return std::make_shared<fcl::Boxd>(s.size.x, s.size.y, s.size.z);
-        else if constexpr (std::is_same_v<T, maps::Sphere>) return std::make_shared<fcl::Sphered>(s.radius);
-        else return std::make_shared<fcl::Cylinderd>(s.radius, s.length);
+        if constexpr (std::is_same_v<T, maps::Box>)
+          return std::make_shared<fcl::Boxd>(s.size.x, s.size.y, s.size.z);
+        else if constexpr (std::is_same_v<T, maps::Sphere>)
+          return std::make_shared<fcl::Sphered>(s.radius);
+        else
+          return std::make_shared<fcl::Cylinderd>(s.radius, s.length);
       },
       p.shape);
   fcl::Transform3d X = fcl::Transform3d::Identity();
-  X.linear() = Eigen::Quaterniond(p.pose.orientation.w, p.pose.orientation.x, p.pose.orientation.y, p.pose.orientation.z)
-                   .toRotationMatrix();
+  X.linear() =
+      Eigen::Quaterniond(p.pose.orientation.w, p.pose.orientation.x, p.pose.orientation.y, p.pose.orientation.z)
+          .toRotationMatrix();
   X.translation() = Eigen::Vector3d(p.pose.position.x, p.pose.position.y, p.pose.position.z);
   auto object = std::make_unique<Object>(g, X);
   object->computeAABB();
   const int id = impl_->next_obstacle++;
   impl_->obstacles.push_back({id, std::move(object)});
+  impl_->obstacle_names.emplace_back(id, std::move(name));
   return id;
 }
 
-void CollisionWorld::clear_obstacles() { impl_->obstacles.clear(); }
+void CollisionWorld::clear_obstacles() {
+  impl_->obstacles.clear();
+  impl_->obstacle_names.clear();
+}
+
+const std::string& CollisionWorld::obstacle_name(int id) const {
+  static const std::string kNone;
+  for (const auto& [i, name] : impl_->obstacle_names)
+    if (i == id) return name;
+  return kNone;
+}
+
+std::string CollisionWorld::describe(const CollisionReport& report) const {
+  std::string text = report.describe(*model_);
+  if (report.kind == ContactKind::kObstacle && !obstacle_name(report.obstacle).empty())
+    text += " '" + obstacle_name(report.obstacle) + "'";
+  return text;
+}
 
 bool CollisionWorld::within_limits(std::span<const double> q) const {
   if (q.size() != model_->dof()) return false;
@@ -573,7 +604,9 @@ CollisionReport CollisionWorld::check_environment(std::span<const double> q) {
         const auto far = [&](const Eigen::Vector3d& c, double size) { return b.distance_lower_bound(c, size) >= pad; };
         hit = impl_->occupied_leaves(
             box.min_, box.max_,
-            [&](const Eigen::Vector3d& c, double size) { return !far(c, size) && collide(*b.env, impl_->place_voxel(c, size)); },
+            [&](const Eigen::Vector3d& c, double size) {
+              return !far(c, size) && collide(*b.env, impl_->place_voxel(c, size));
+            },
             far);
       }
       if (hit) return {ContactKind::kMap, b.link, -1, -1};
@@ -626,7 +659,8 @@ Clearance CollisionWorld::clearance(std::span<const double> q) {
       const fcl::AABBd& a = b.raw->getAABB();
       const double reach = std::min(r, best.distance);
       impl_->candidates.clear();
-      const Eigen::Vector3d lo = a.min_ - Eigen::Vector3d::Constant(reach), hi = a.max_ + Eigen::Vector3d::Constant(reach);
+      const Eigen::Vector3d lo = a.min_ - Eigen::Vector3d::Constant(reach),
+                            hi = a.max_ + Eigen::Vector3d::Constant(reach);
       for_occupied_leaves(*impl_->tree, lo, hi, [&](const Eigen::Vector3d& c, double size) {
         const double lb = std::max(aabb_distance(a, c, 0.5 * size), b.distance_lower_bound(c, size));
         if (lb < best.distance) impl_->candidates.push_back({lb, Eigen::Vector4d(c.x(), c.y(), c.z(), size)});
@@ -641,8 +675,10 @@ Clearance CollisionWorld::clearance(std::span<const double> q) {
         if (best.distance == 0.0) return best;
       }
       // Finished once the searched box surely holds everything closer than the best so far.
-      if (best.distance <= r || r > root) done[bi] = 1;
-      else all_done = false;
+      if (best.distance <= r || r > root)
+        done[bi] = 1;
+      else
+        all_done = false;
     }
     if (all_done) break;
   }
@@ -653,7 +689,8 @@ SweepReport CollisionWorld::check_segment(std::span<const double> q_a, std::span
   const std::size_t n = model_->dof();
   if (q_a.size() != n || q_b.size() != n)
     throw std::invalid_argument("check_segment: configurations must have " + std::to_string(n) + " values");
-  const double step = options_.self_padding > 0.0 ? std::min(options_.padding, options_.self_padding) : options_.padding;
+  const double step =
+      options_.self_padding > 0.0 ? std::min(options_.padding, options_.self_padding) : options_.padding;
   if (!(step > 0.0)) throw std::invalid_argument("check_segment: a certified sweep needs padding > 0");
   const double d = model_->max_displacement(q_a, q_b);
   if (!std::isfinite(d)) throw std::invalid_argument("check_segment: unbounded motion (infinite prismatic travel)");
@@ -684,7 +721,8 @@ SweepReport CollisionWorld::check_trajectory(const Motion& motion, double t0, do
   if (!max_speed.empty() && max_speed.size() != n)
     throw std::invalid_argument("check_trajectory: max_speed must have " + std::to_string(n) + " values");
   if (!(t1 >= t0)) throw std::invalid_argument("check_trajectory: needs t1 >= t0");
-  const double step = options_.self_padding > 0.0 ? std::min(options_.padding, options_.self_padding) : options_.padding;
+  const double step =
+      options_.self_padding > 0.0 ? std::min(options_.padding, options_.self_padding) : options_.padding;
   if (!(step > 0.0)) throw std::invalid_argument("check_trajectory: a certified sweep needs padding > 0");
   // Fastest any point can move (m/s) under the speed bound.
   double rate = 0.0;

@@ -65,9 +65,17 @@ class Legs {
  public:
   Legs(collision::CollisionWorld& world, const std::vector<std::vector<double>>& positions, const Limits& limits,
        const std::vector<double>& start_a, std::size_t& otg_calculations)
-      : world_(world), model_(world.model()), positions_(positions), limits_(limits), start_a_(start_a),
-        zero_(model_.dof(), 0.0), otg_calculations_(otg_calculations), leg_(model_.dof()), p_(model_.dof()),
-        v_(model_.dof()), a_(model_.dof()) {}
+      : world_(world),
+        model_(world.model()),
+        positions_(positions),
+        limits_(limits),
+        start_a_(start_a),
+        zero_(model_.dof(), 0.0),
+        otg_calculations_(otg_calculations),
+        leg_(model_.dof()),
+        p_(model_.dof()),
+        v_(model_.dof()),
+        a_(model_.dof()) {}
 
   const std::vector<double>& acceleration(std::size_t h) const { return h == 1 ? start_a_ : zero_; }
 
@@ -133,13 +141,13 @@ class Legs {
       collision::CollisionReport c;
       if (trajectory_free(t, c)) return "";
       std::ostringstream s;
-      s << "collision at t = " << t << " s of the leg: " << c.describe(model_);
+      s << "collision at t = " << t << " s of the leg: " << world_.describe(c);
       return s.str();
     }
     ++sweeps;
     if (sweep.collision_free) return "";
     std::ostringstream s;
-    s << "collision at t = " << sweep.time << " s of the leg: " << sweep.contact.describe(model_);
+    s << "collision at t = " << sweep.time << " s of the leg: " << world_.describe(sweep.contact);
     return s.str();
   }
 
@@ -234,9 +242,9 @@ Parameterization parameterize(collision::CollisionWorld& world, const StartState
   const std::vector<double> start_a = start.acceleration.empty() ? zero : start.acceleration;
   Legs legs(world, positions, limits, start_a, out.otg_calculations);
 
-  std::vector<std::vector<double>> nominal =
-      options.enabled ? nominal_velocities(positions, start_v, limits, options.scale)
-                      : std::vector<std::vector<double>>(n, zero);
+  std::vector<std::vector<double>> nominal = options.enabled
+                                                 ? nominal_velocities(positions, start_v, limits, options.scale)
+                                                 : std::vector<std::vector<double>>(n, zero);
   nominal[0] = start_v;
   nominal[n - 1] = zero;
   std::vector<std::vector<double>> vel = nominal;
@@ -358,7 +366,7 @@ Parameterization parameterize(collision::CollisionWorld& world, const StartState
         // Refine the best direction's speed by golden-section search around the best grid point.
         std::sort(cands.begin(), cands.end(), [](const Candidate& x, const Candidate& y) {
           return x.cost < y.cost || (x.cost == y.cost && (x.direction < y.direction ||
-                                                           (x.direction == y.direction && x.fraction < y.fraction)));
+                                                          (x.direction == y.direction && x.fraction < y.fraction)));
         });
         if (std::isfinite(cands[0].cost) && cands[0].fraction > 0.0) {
           const std::size_t k = cands[0].direction;
@@ -390,8 +398,10 @@ Parameterization parameterize(collision::CollisionWorld& world, const StartState
         for (const Candidate& cand : cands) {
           if (!(cand.cost < current * (1.0 - 1e-9)) || validations >= kMaxValidations) break;
           if (cand.fraction > 0.0 && cand.fraction >= failed_fraction[cand.direction]) continue;
-          if (cand.fraction > 0.0) velocity_of(cand.direction, cand.fraction, c);
-          else c = zero;
+          if (cand.fraction > 0.0)
+            velocity_of(cand.direction, cand.fraction, c);
+          else
+            c = zero;
           ++validations;
           const Variant a = legs.validate(i, vel[i - 1], c, time);
           const Variant b = std::isfinite(a.duration) ? legs.validate(i + 1, c, vel[i + 1], time) : Variant{};

@@ -38,7 +38,9 @@ namespace reflexplan::planner {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
 // OMPL's seed generator and log level are process-wide.
 std::mutex& ompl_mutex() {
@@ -48,7 +50,9 @@ std::mutex& ompl_mutex() {
 
 class LogLevelGuard {
  public:
-  explicit LogLevelGuard(ompl::msg::LogLevel level) : saved_(ompl::msg::getLogLevel()) { ompl::msg::setLogLevel(level); }
+  explicit LogLevelGuard(ompl::msg::LogLevel level) : saved_(ompl::msg::getLogLevel()) {
+    ompl::msg::setLogLevel(level);
+  }
   ~LogLevelGuard() { ompl::msg::setLogLevel(saved_); }
 
  private:
@@ -118,7 +122,7 @@ std::string limit_violation(const collision::RobotModel& model, std::span<const 
 std::string describe_collision(collision::CollisionWorld& world, std::span<const double> q,
                                const collision::CollisionReport& c) {
   std::ostringstream s;
-  s << c.describe(world.model());
+  s << world.describe(c);
   if (c.kind == collision::ContactKind::kMap || c.kind == collision::ContactKind::kObstacle) {
     const collision::Clearance cl = world.clearance(q);
     if (std::isfinite(cl.distance)) {
@@ -162,22 +166,26 @@ std::string check_options(const collision::RobotModel& model, const PlannerOptio
   if (!(o.velocities.scale >= 0.0 && o.velocities.scale <= 1.0)) return "velocities.scale must be in [0, 1]";
   const std::size_t n = model.dof();
   if (!o.bounds.empty()) {
-    if (o.bounds.size() != n) return "bounds has " + std::to_string(o.bounds.size()) + " entries, expected " + std::to_string(n);
+    if (o.bounds.size() != n)
+      return "bounds has " + std::to_string(o.bounds.size()) + " entries, expected " + std::to_string(n);
     for (std::size_t j = 0; j < n; ++j) {
       const auto& l = model.limits()[j];
       if (!std::isfinite(l.lower)) continue;
       const auto& b = o.bounds[j];
       if (!(b.lower < b.upper) || b.lower < l.lower || b.upper > l.upper)
-        return "bounds of joint '" + model.dof_names()[j] + "' must satisfy limits.lower <= lower < upper <= limits.upper";
+        return "bounds of joint '" + model.dof_names()[j] +
+               "' must satisfy limits.lower <= lower < upper <= limits.upper";
     }
   }
   if (!o.limits.empty()) {
-    if (o.limits.size() != n) return "limits has " + std::to_string(o.limits.size()) + " entries, expected " + std::to_string(n);
+    if (o.limits.size() != n)
+      return "limits has " + std::to_string(o.limits.size()) + " entries, expected " + std::to_string(n);
     for (std::size_t j = 0; j < n; ++j) {
       const auto& l = o.limits[j];
       for (double v : {l.velocity, l.acceleration, l.jerk})
         if (!(v > 0.0) || !std::isfinite(v))
-          return "limits of joint '" + model.dof_names()[j] + "': velocity, acceleration and jerk must be > 0 and finite";
+          return "limits of joint '" + model.dof_names()[j] +
+                 "': velocity, acceleration and jerk must be > 0 and finite";
     }
   }
   return "";
@@ -197,8 +205,8 @@ double polyline_length(const std::vector<std::vector<double>>& pts) {
 
 Planner::Planner(collision::CollisionWorld& world) : world_(world) {}
 
-PlanOutcome Planner::plan_path(std::span<const double> from, std::span<const double> goal, const PlannerOptions& options,
-                               std::vector<std::vector<double>>& path) {
+PlanOutcome Planner::plan_path(std::span<const double> from, std::span<const double> goal,
+                               const PlannerOptions& options, std::vector<std::vector<double>>& path) {
   bool retry = false;
   PlanOutcome out = plan_path_once(from, goal, options, path, retry);
   if (!retry) return out;
@@ -288,8 +296,8 @@ PlanOutcome Planner::plan_path_once(std::span<const double> from, std::span<cons
   out.plan.planning_time = seconds_since(t0);
   if (status != ob::PlannerStatus::EXACT_SOLUTION || !pdef->hasExactSolution()) {
     std::ostringstream m;
-    m << options.planner << " found no exact solution within " << options.time_budget << " s (status: "
-      << status.asString() << ")";
+    m << options.planner << " found no exact solution within " << options.time_budget
+      << " s (status: " << status.asString() << ")";
     return fail(PlanError::no_solution, m.str());
   }
   auto* solution = pdef->getSolutionPath()->as<og::PathGeometric>();
@@ -376,8 +384,8 @@ PlanOutcome Planner::plan_path_once(std::span<const double> from, std::span<cons
     for (std::size_t k = 1; k < raw.size(); ++k) {
       const collision::SweepReport r = world_.check_segment(raw[k - 1], raw[k]);
       if (!r.collision_free) {
-        certification_failure = "edge " + std::to_string(k) + " of the OMPL path fails the certified segment check: " +
-                                r.contact.describe(model);
+        certification_failure = "edge " + std::to_string(k) +
+                                " of the OMPL path fails the certified segment check: " + world_.describe(r.contact);
         return false;
       }
     }
@@ -421,9 +429,11 @@ PlanOutcome Planner::plan(const StartState& start, std::span<const double> goal,
   if (std::string e = limit_violation(model, goal, options.bounds, "goal"); !e.empty())
     return fail(PlanError::goal_outside_limits, e);
   if (const auto c = world_.check(start.position); c.collision())
-    return fail(PlanError::start_in_collision, "start configuration in collision: " + describe_collision(world_, start.position, c));
+    return fail(PlanError::start_in_collision,
+                "start configuration in collision: " + describe_collision(world_, start.position, c));
   if (const auto c = world_.check(goal); c.collision())
-    return fail(PlanError::goal_in_collision, "goal configuration in collision: " + describe_collision(world_, goal, c));
+    return fail(PlanError::goal_in_collision,
+                "goal configuration in collision: " + describe_collision(world_, goal, c));
 
   const Limits limits = limits_from(options.limits.empty() ? model.limits() : options.limits);
   StartState s0 = start;

@@ -806,7 +806,7 @@ std::unique_ptr<collision::CollisionWorld> make_world(const Scenario& s, std::op
   o.self_padding = s.world.self_padding;
   auto world = std::make_unique<collision::CollisionWorld>(s.robot.model, o);
   if (s.world.map.tree) world->set_map(s.world.map.tree);
-  for (const auto& ob : s.world.obstacles) world->add_obstacle(ob.primitive);
+  for (const auto& ob : s.world.obstacles) world->add_obstacle(ob.primitive, ob.name);
   return world;
 }
 

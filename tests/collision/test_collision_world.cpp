@@ -1,9 +1,9 @@
-#include <fstream>
 #include <array>
+#include <atomic>
 #include <cmath>
+#include <fstream>
 #include <random>
 #include <thread>
-#include <atomic>
 
 #include <gtest/gtest.h>
 
@@ -49,7 +49,7 @@ TEST(CollisionWorld, BoxJustTouchingVersusJustClearOfALink) {
     options.padding = padding;
     CollisionWorld world(arm(), options);
     const std::vector<double> q(6, 0.0);
-    const double face = 0.04 + padding;  // where the padded link surface is
+    const double face = 0.04 + padding;                                      // where the padded link surface is
     world.add_obstacle(box_at(face + 0.05 - 1e-4, 0, 0.45, 0.1, 0.1, 0.1));  // overlaps by 0.1 mm
     CollisionReport r = world.check(q);
     ASSERT_TRUE(r.collision());
@@ -66,6 +66,24 @@ TEST(CollisionWorld, BoxJustTouchingVersusJustClearOfALink) {
   }
 }
 
+TEST(CollisionWorld, DescribeNamesObstacles) {
+  CollisionWorld world(arm(), {});
+  const std::vector<double> q(6, 0.0);
+  const int unnamed = world.add_obstacle(box_at(5, 5, 5, 0.1, 0.1, 0.1));
+  const int post = world.add_obstacle(box_at(0.0, 0.0, 0.45, 0.2, 0.2, 0.2), "post");
+  EXPECT_EQ(world.obstacle_name(unnamed), "");
+  EXPECT_EQ(world.obstacle_name(post), "post");
+  EXPECT_EQ(world.obstacle_name(99), "");
+  const CollisionReport r = world.check(q);
+  ASSERT_EQ(r.kind, ContactKind::kObstacle);
+  EXPECT_EQ(r.obstacle, post);
+  const std::string text = world.describe(r);
+  EXPECT_EQ(text, r.describe(world.model()) + " 'post'");
+  EXPECT_NE(text.find("vs obstacle " + std::to_string(post) + " 'post'"), std::string::npos) << text;
+  world.clear_obstacles();
+  EXPECT_EQ(world.obstacle_name(post), "");
+}
+
 TEST(CollisionWorld, SphereInsideAnOccupiedVoxel) {
   maps::OccupancyMap map(0.1);
   map.mutable_tree().updateNode(octomap::point3d(0.05f, 0.05f, 0.05f), true);
@@ -75,9 +93,9 @@ TEST(CollisionWorld, SphereInsideAnOccupiedVoxel) {
   CollisionWorld world(ball_robot(0.01), options);
   world.set_map(map.share());
   EXPECT_EQ(world.check(std::vector<double>{0.05, 0.05, 0.05}).kind, ContactKind::kMap);  // wholly inside
-  EXPECT_TRUE(world.check(std::vector<double>{0.105, 0.05, 0.05}).collision());          // straddles the face
-  EXPECT_FALSE(world.check(std::vector<double>{0.115, 0.05, 0.05}).collision());         // clear by 5 mm
-  EXPECT_FALSE(world.check(std::vector<double>{0.25, 0.05, 0.05}).collision());          // unknown = free
+  EXPECT_TRUE(world.check(std::vector<double>{0.105, 0.05, 0.05}).collision());           // straddles the face
+  EXPECT_FALSE(world.check(std::vector<double>{0.115, 0.05, 0.05}).collision());          // clear by 5 mm
+  EXPECT_FALSE(world.check(std::vector<double>{0.25, 0.05, 0.05}).collision());           // unknown = free
   // a free voxel does not collide
   map.mutable_tree().updateNode(octomap::point3d(0.15f, 0.05f, 0.05f), false);
   world.set_map(map.share());
@@ -91,7 +109,8 @@ TEST(CollisionWorld, SelfCollisionOfFoldedArmPoses) {
   const RobotModel& m = world.model();
   // Adjacent links never count.
   for (std::size_t l = 1; l < m.link_count(); ++l) {
-    const auto parent = static_cast<std::size_t>(m.joints()[static_cast<std::size_t>(m.links()[l].parent_joint)].parent_link);
+    const auto parent =
+        static_cast<std::size_t>(m.joints()[static_cast<std::size_t>(m.links()[l].parent_joint)].parent_link);
     EXPECT_TRUE(world.acm()->allowed(l, parent));
   }
   EXPECT_FALSE(world.check_self(std::vector<double>{0, 0, 0, 0, 0, 0}).collision());
@@ -159,7 +178,8 @@ TEST(CollisionWorld, MeshArmContainsThePrimitiveArm) {
   int hits = 0;
   std::vector<double> q(6);
   for (int i = 0; i < reflexplan::test::scaled(300, 20000); ++i) {
-    for (std::size_t j = 0; j < 6; ++j) q[j] = std::uniform_real_distribution<double>(mesh_arm->limits()[j].lower, mesh_arm->limits()[j].upper)(rng);
+    for (std::size_t j = 0; j < 6; ++j)
+      q[j] = std::uniform_real_distribution<double>(mesh_arm->limits()[j].lower, mesh_arm->limits()[j].upper)(rng);
     const bool a = prim.check_environment(q).collision();
     const bool b = mesh.check_environment(q).collision();
     if (a) {
@@ -175,7 +195,8 @@ TEST(CollisionWorld, MeshArmContainsThePrimitiveArm) {
 
 TEST(CollisionWorld, LargeMeshChecks) {
   // A 100k-triangle sphere mesh as a link: loads, builds its BVH once, answers correctly.
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("reflexplan_bigmesh_" + std::to_string(::getpid()));
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("reflexplan_bigmesh_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   {
     std::ofstream out(dir / "ball.stl", std::ios::binary);
@@ -186,12 +207,13 @@ TEST(CollisionWorld, LargeMeshChecks) {
     out.write(reinterpret_cast<const char*>(&count), 4);
     const auto vertex = [](int i, int j, int n_lat_, int n_lon_) {
       const double th = M_PI * i / n_lat_, ph = 2 * M_PI * j / n_lon_;
-      return Eigen::Vector3f(float(0.2 * std::sin(th) * std::cos(ph)), float(0.2 * std::sin(th) * std::sin(ph)), float(0.2 * std::cos(th)));
+      return Eigen::Vector3f(float(0.2 * std::sin(th) * std::cos(ph)), float(0.2 * std::sin(th) * std::sin(ph)),
+                             float(0.2 * std::cos(th)));
     };
     for (int i = 0; i < n_lat; ++i)
       for (int j = 0; j < n_lon; ++j) {
-        const Eigen::Vector3f a = vertex(i, j, n_lat, n_lon), b = vertex(i + 1, j, n_lat, n_lon), c = vertex(i + 1, j + 1, n_lat, n_lon),
-                              d = vertex(i, j + 1, n_lat, n_lon);
+        const Eigen::Vector3f a = vertex(i, j, n_lat, n_lon), b = vertex(i + 1, j, n_lat, n_lon),
+                              c = vertex(i + 1, j + 1, n_lat, n_lon), d = vertex(i, j + 1, n_lat, n_lon);
         for (const auto& tri : {std::array<Eigen::Vector3f, 3>{a, b, c}, std::array<Eigen::Vector3f, 3>{a, c, d}}) {
           const float normal[3] = {0, 0, 0};
           out.write(reinterpret_cast<const char*>(normal), 12);
@@ -215,7 +237,7 @@ TEST(CollisionWorld, LargeMeshChecks) {
   map.insert({maps::Box{{0.1, 1.0, 1.0}}, maps::Pose::translation(0.5, 0, 0)}, maps::Voxelization::kCentreInside);
   world.set_map(map.share());
   // the box face is at x = 0.44 (voxel centres from 0.45 inward, voxel edge at 0.44)
-  EXPECT_TRUE(world.check(std::vector<double>{0.3}).collision());   // sphere reaches 0.5
+  EXPECT_TRUE(world.check(std::vector<double>{0.3}).collision());    // sphere reaches 0.5
   EXPECT_TRUE(world.check(std::vector<double>{0.235}).collision());  // 5 mm gap < 10 mm padding
   EXPECT_FALSE(world.check(std::vector<double>{0.2}).collision());   // 40 mm gap
   std::filesystem::remove_all(dir);

@@ -423,7 +423,12 @@ TEST(PlannerFailures, StartInCollisionNamesLinkAndObstacle) {
   const auto out = p.plan({into_table, {}, {}}, s.goal);
   EXPECT_EQ(out.error, PlanError::start_in_collision);
   EXPECT_NE(out.message.find(c.describe(*s.model)), std::string::npos) << out.message;
-  EXPECT_NE(out.message.find("obstacle"), std::string::npos) << out.message;
+  // The obstacle by the name it has in the scenario file.
+  EXPECT_NE(
+      out.message.find("vs obstacle " + std::to_string(c.obstacle) + " '" + s.world->obstacle_name(c.obstacle) + "'"),
+      std::string::npos)
+      << out.message;
+  EXPECT_FALSE(s.world->obstacle_name(c.obstacle).empty());
 }
 
 TEST(PlannerFailures, GoalInCollisionNamesLinkAndMap) {

@@ -138,7 +138,7 @@ TEST(PlanCli, PlanningFailureExitsThreeWithTheErrorInJson) {
   const json j = json::parse(slurp(out));
   EXPECT_EQ(j.at("ok"), false);
   EXPECT_EQ(j.at("error"), "goal_in_collision");
-  EXPECT_FALSE(j.at("message").get<std::string>().empty());
+  EXPECT_NE(j.at("message").get<std::string>().find("obstacle 1 'wall'"), std::string::npos) << j.at("message");
 }
 
 }  // namespace

@@ -24,8 +24,8 @@
 #include <utility>
 #include <vector>
 
-#include <Eigen/Geometry>
 #include <octomap/OcTree.h>
+#include <Eigen/Geometry>
 
 #include "reflexplan/collision/robot_model.hpp"
 #include "reflexplan/maps/primitives.hpp"
@@ -61,8 +61,8 @@ enum class MapTraversal {
 
 struct CollisionWorldOptions {
   MapTraversal map_traversal = MapTraversal::kLeafCubes;
-  double padding = 0.01;       ///< environment safety padding (m, >= 0)
-  double self_padding = 0.0;   ///< padding between robot links (m, >= 0)
+  double padding = 0.01;      ///< environment safety padding (m, >= 0)
+  double self_padding = 0.0;  ///< padding between robot links (m, >= 0)
   /// Random configurations sampled to find link pairs that always or never collide.
   std::size_t acm_samples = 3000;
   std::uint64_t acm_seed = 1;
@@ -127,8 +127,13 @@ class CollisionWorld {
   /// Uses `tree` (e.g. MapSnapshot::tree) as the sensed environment; null clears it.
   void set_map(std::shared_ptr<const octomap::OcTree> tree);
   void set_map(const maps::MapSnapshot& snapshot) { set_map(snapshot.tree); }
-  /// Adds an explicit obstacle (world frame); returns its id.
-  int add_obstacle(const maps::Primitive& obstacle);
+  /// Adds an explicit obstacle (world frame); returns its id. `name` (optional, e.g. from a
+  /// scenario file) is what describe() reports instead of the id.
+  int add_obstacle(const maps::Primitive& obstacle, std::string name = {});
+  /// The name given to obstacle `id`, or "" (also for unknown ids).
+  const std::string& obstacle_name(int id) const;
+  /// Like CollisionReport::describe, naming obstacles: "link 'tool' vs obstacle 'table'".
+  std::string describe(const CollisionReport& report) const;
   void clear_obstacles();
 
   /// q inside the position limits (continuous joints are unbounded).
@@ -150,8 +155,7 @@ class CollisionWorld {
   /// Certified check of a motion on [t0, t1] whose joint speeds never exceed `max_speed`
   /// (rad/s or m/s per dof; empty = the model's velocity limits): the time step is chosen so no
   /// point moves more than the padding between samples. Returns the first colliding time.
-  SweepReport check_trajectory(const Motion& motion, double t0, double t1,
-                               std::span<const double> max_speed = {});
+  SweepReport check_trajectory(const Motion& motion, double t0, double t1, std::span<const double> max_speed = {});
 
   /// Number of check() calls so far (also those made by is_valid and the sweeps); for profiling.
   std::size_t check_count() const { return check_count_; }
