@@ -699,6 +699,76 @@ void add_candidate(const Profile& prefix, const Profile& member, double d, const
   found.add(p);
 }
 
+// Family NONE parametrized by the tail's bottom acceleration u instead of t1. Near the single-arc
+// boundary (u -> 0) the position depends on t1 like a square root, so a root in t1 resolves the
+// end position only to about sqrt(eps); in u the dependence is smooth. With C = J(v0 - vf) - a0²/2,
+// the peak is a1² = u² - C (the branch of `a1_sign`), t1 = (a1 - a0)/J, then -J to u, +J to zero.
+double family_none_u(const Step1Context& c, double u, double a1_sign, Profile* out) {
+  const double J = c.l.jerk, a0 = c.s.acceleration;
+  const double C = J * (c.s.velocity - c.vf) - 0.5 * a0 * a0;
+  const double a1 = a1_sign * std::sqrt(std::max(0.0, u * u - C));
+  const double t1 = (a1 - a0) / J, td = (a1 - u) / J, tu = -u / J;
+  if (!(t1 >= 0.0 && td >= 0.0 && tu >= 0.0)) return kNaN;
+  const State e = integrate(integrate(integrate(c.s, J, t1), -J, td), J, tu);
+  if (out) {
+    out->push(t1, J);
+    out->push(td, -J);
+    out->push(tu, J);
+    snap_tail(*out, c.vf);
+  }
+  return e.position - c.pf;
+}
+
+// Family ACC0 parametrized by the tail's bottom acceleration u instead of the plateau t2 (the same
+// square-root conditioning near the single-arc tail): with a = the plateau acceleration, the plateau
+// ends at v2 = vf + (2u² - a²)/(2J), then -J to u and +J to zero.
+double family_acc0_u(const Step1Context& c, double u, Profile* out) {
+  const double J = c.l.jerk;
+  const double t1 = std::max(0.0, (c.l.amax - c.s.acceleration) / J);
+  const State s1 = integrate(c.s, J, t1);
+  const double a = s1.acceleration;
+  if (!(a > 0.0)) return kNaN;
+  const double v2 = c.vf + (2.0 * u * u - a * a) / (2.0 * J);
+  const double t2 = (v2 - s1.velocity) / a, td = (a - u) / J, tu = -u / J;
+  if (!(t2 >= 0.0 && td >= 0.0 && tu >= 0.0)) return kNaN;
+  const State e = integrate(integrate(integrate(s1, 0.0, t2), -J, td), J, tu);
+  if (out) {
+    out->push(t1, J);
+    out->push(t2, 0.0);
+    out->push(td, -J);
+    out->push(tu, J);
+    snap_tail(*out, c.vf);
+  }
+  return e.position - c.pf;
+}
+
+// Secant iterations on g(u) from the tail's u of a member found in the family's own parameter;
+// true when the polished member was valid and added.
+template <class G, class Build>
+bool polish_tail(const Step1Context& c, double u0, G&& g, Build&& build, double d, const Profile& prefix,
+                 const Target& target, const DofLimits& limits, Candidates& found) {
+  double u1 = u0 * (1.0 - 1e-7) - 1e-12 * std::abs(c.l.amin);
+  double f0 = g(u0), f1 = g(u1);
+  for (int it = 0; it < 20 && std::isfinite(f0) && std::isfinite(f1) && f1 != 0.0 && f1 != f0; ++it) {
+    const double u2 = std::min(0.0, u1 - f1 * (u1 - u0) / (f1 - f0));
+    u0 = u1, f0 = f1, u1 = u2, f1 = g(u1);
+    if (u1 == u0) break;
+  }
+  Profile m;
+  m.reset(c.s);
+  if (std::isnan(build(u1, &m))) return false;
+  const int before = found.count;
+  add_candidate(prefix, m, d, target, limits, found);
+  return found.count > before;
+}
+
+// The tail's bottom acceleration u from (v, a), or NaN.
+double tail_u(const Step1Context& c, double v, double a) {
+  double td, tu;
+  if (!tail_down_up(v, a, c.vf, c.l, td, tu)) return kNaN;
+  return -tu * c.l.jerk;
+}
+
 template <class Family>
 void solve_family(const Step1Context& c, double d, const Profile& prefix, Family family, const Domain& domain,
                   const Target& target, const DofLimits& limits, Candidates& found) {
@@ -709,7 +779,28 @@ void solve_family(const Step1Context& c, double d, const Profile& prefix, Family
     Profile m;
     m.reset(c.s);
     if (std::isnan(family(c, roots[r], &m))) continue;
+    const int before = found.count;
     add_candidate(prefix, m, d, target, limits, found);
+    if (found.count != before) continue;
+    // A member rejected (typically for its end position) next to the single-arc tail: polish it in u.
+    const double J = c.l.jerk;
+    if (family == &family_none) {
+      const State s1 = integrate(c.s, J, roots[r]);
+      const double sign = s1.acceleration >= 0.0 ? 1.0 : -1.0;
+      const double u = tail_u(c, s1.velocity, s1.acceleration);
+      if (std::isfinite(u))
+        polish_tail(
+            c, u, [&](double x) { return family_none_u(c, x, sign, nullptr); },
+            [&](double x, Profile* out) { return family_none_u(c, x, sign, out); }, d, prefix, target, limits, found);
+    } else if (family == &family_acc0) {
+      const double t1 = std::max(0.0, (c.l.amax - c.s.acceleration) / J);
+      const State s2 = integrate(integrate(c.s, J, t1), 0.0, roots[r]);
+      const double u = tail_u(c, s2.velocity, s2.acceleration);
+      if (std::isfinite(u))
+        polish_tail(
+            c, u, [&](double x) { return family_acc0_u(c, x, nullptr); },
+            [&](double x, Profile* out) { return family_acc0_u(c, x, out); }, d, prefix, target, limits, found);
+    }
   }
 }
 

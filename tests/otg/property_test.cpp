@@ -122,6 +122,23 @@ TEST(OtgProperty, BlockedIntervalFromTheMinimumIsProbed) {
   EXPECT_EQ(scenarios::check_trajectory(mid, rest), "");
 }
 
+// Fresh draws of the edge family (found by the soak): a DOF at its velocity limit reversing to the
+// opposite target velocity with a tiny displacement. The solution's tail is next to the single-arc
+// boundary, where the families' own parameters resolve the end position only to about sqrt(eps);
+// Step 1 polishes such members in the tail's bottom acceleration.
+TEST(OtgProperty, VelocityReversalNextToTheSingleArcTail) {
+  for (
+      const char* line :
+      {R"({"dofs": 5, "synchronization": "time", "control_interface": "position", "current_position": [-1.6140225981395349, 2.802394215714202, 3.4849447371038944, 1.6613649738023561, -0.041765814823984206], "current_velocity": [7.747822660998917, 0.037869305852603036, -2.607443380606184, 0.5836345452357098, 1.5102176530107125], "current_acceleration": [0, -0.04555752967670757, 0, 0, 95.96440625804506], "target_position": [-1.615314044880658, -33.29666386141048, -20.335482235622692, 1.838686205972294, -0.041765814823984206], "target_velocity": [-7.747822660998917, 0.0773460297845091, -1.1587847857238558, -0.2811148333374978, 0], "max_velocity": [7.747822660998917, 0.0773460297845091, 4.309801311371325, 0.5836345452357098, 2.7092797241045043], "max_acceleration": [8.587537476947874, 0.02108344676877341, 5.446746130566172, 0.01081557759761155, 95.96440625804506], "max_jerk": [0.013428860780862547, 8.540676100050746, 0.11947724567212571, 0.07630675395288895, 0.2456696613929626], "min_velocity": [-17.58503369464015, -0.06846952224460061, -2.607443380606184, -0.5772999339949888, -0.7892827004129102], "min_acceleration": [-21.061865723688246, -0.04555752967670757, -4.440291750115095, -0.021806385688703266, -264.19199266048724], "enabled": [true, true, true, true, false]})", R"({"dofs": 5, "synchronization": "time", "control_interface": "position", "current_position": [-2.8532399779313167, 4.700003177786773, 2.4220031009744627, -4.289001628995957, 1.8362103428250574], "current_velocity": [0, 3.295500756245466, -0.042112064136088694, 0.10216782197675355, 95.43556994647805], "current_acceleration": [0, -0.7553603018933426, 0.08344488759179287, 0, 0], "target_position": [-10.719588313320354, 4.705252614605106, 1.6435071343410836, -4.289001628995957, 1.83607359724251], "target_velocity": [0, 3.2521115513188343, -0.015794410540486938, 0, -95.43556994647805], "max_velocity": [1.8748902847705164, 6.056868952858374, 0.015794410540486938, 0.10216782197675355, 95.43556994647805], "max_acceleration": [0.037234306281452044, 0.34049107804858575, 0.08344488759179287, 86.22513013181015, 76.48565323083692], "max_jerk": [0.24753948691409305, 12.722386343228287, 25.26090152579349, 27.92229374241729, 17.734932929877385], "min_velocity": [-2.2284775898447102, -11.165747947974802, -0.042112064136088694, -0.054848156464789716, -179.41732422263243], "min_acceleration": [-0.0744571074725061, -0.7553603018933426, -0.15222006136887553, -126.25151209807902, -14.444982322585446], "enabled": [false, true, false, true, true]})"}) {
+    const scenarios::OtgParse parsed = scenarios::parse_otg_input(line);
+    ASSERT_TRUE(parsed.ok) << parsed.error;
+    otg::Trajectory t(parsed.input.dofs());
+    std::string reason;
+    ASSERT_FALSE(otg::is_error(otg::calculate(parsed.input, t, &reason))) << reason << "\n" << line;
+    EXPECT_EQ(scenarios::check_trajectory(parsed.input, t), "") << line;
+  }
+}
+
 TEST(OtgProperty, RestToRestMatchesClosedForm) {
   run_problems("rest-to-rest", 6, problem_count(10000), [](std::uint64_t, scenarios::Random& r) -> std::string {
     otg::Input in(1);
