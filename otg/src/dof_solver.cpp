@@ -781,7 +781,10 @@ void solve_family(const Step1Context& c, double d, const Profile& prefix, Family
     if (std::isnan(family(c, roots[r], &m))) continue;
     const int before = found.count;
     add_candidate(prefix, m, d, target, limits, found);
-    if (found.count != before) continue;
+    // Only near misses are worth polishing (others are rejected for their limits or are far off).
+    if (found.count != before ||
+        !(std::abs(m.end().position - c.pf) <= 1e-5 * (1.0 + std::abs(c.pf) + std::abs(c.s.position))))
+      continue;
     // A member rejected (typically for its end position) next to the single-arc tail: polish it in u.
     const double J = c.l.jerk;
     if (family == &family_none) {
