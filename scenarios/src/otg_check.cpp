@@ -504,4 +504,14 @@ otg::Input mirrored(const otg::Input& in) {
   return m;
 }
 
+double recalculation_time_floor(const otg::Input& in) {
+  double floor = 0.0;
+  for (std::size_t i = 0; i < in.dofs(); ++i) {
+    if (!in.enabled[i]) continue;
+    const double V = std::max(in.max_velocity[i], -in.min_velocity_of(i));
+    floor = std::max(floor, std::sqrt(8 * std::numeric_limits<double>::epsilon() * V / in.max_jerk[i]));
+  }
+  return floor;
+}
+
 }  // namespace reflexplan::scenarios

@@ -57,15 +57,7 @@ std::string check_problem(const otg::Input& in, Random& random, const PropertyOp
       if (in.enabled[i] && moves_on) horizon = std::min(horizon, traj.min_durations[i]);
     }
   }
-  // The conditioning floor of a recalculation: the state at t is known to rounding (velocity to
-  // about eps·V), and where arcs of the remaining profile end together the remaining time depends on
-  // the square root of that error: δt ≈ sqrt(8·eps·V/J).
-  double t_floor = 0.0;
-  for (std::size_t i = 0; i < in.dofs(); ++i) {
-    if (!in.enabled[i]) continue;
-    const double V = std::max(in.max_velocity[i], -in.min_velocity_of(i));
-    t_floor = std::max(t_floor, std::sqrt(8 * std::numeric_limits<double>::epsilon() * V / in.max_jerk[i]));
-  }
+  const double t_floor = recalculation_time_floor(in);  // sqrt conditioning of the finish instant
   for (int k = 0; k < o.consistency_points && horizon > 0; ++k) {
     const double t = random.uniform(0.0, horizon);
     const otg::Input mid = state_at(in, traj, t);

@@ -136,15 +136,8 @@ TEST(OtgGenerator, RecalculationEveryCycleDoesNotDrift) {
         // Up to the last cycle before the end: at the end itself the state is the target up to
         // rounding, and a target velocity makes "just past it" a different problem (come back).
         const double end = first.duration - 1e-9 * std::max(1.0, first.duration);
-        // The conditioning floor of a recalculation: a state is known to rounding (velocity to about
-        // eps·V), and where the remaining profile's arcs end together (e.g. the last cycles) the
-        // remaining time depends on the square root of that: δt ≈ sqrt(8·eps·V/J). 1e-9 applies on top.
-        double t_floor = 0.0;
-        for (std::size_t d = 0; d < in.dofs(); ++d) {
-          if (!in.enabled[d]) continue;
-          const double V = std::max(in.max_velocity[d], -in.min_velocity_of(d));
-          t_floor = std::max(t_floor, std::sqrt(8 * std::numeric_limits<double>::epsilon() * V / in.max_jerk[d]));
-        }
+        // The sqrt conditioning floor of the finish instant (otg_check.hpp); 1e-9 applies on top.
+        const double t_floor = scenarios::recalculation_time_floor(in);
         for (long long k = 1; (k - 1) * dt < end; ++k) {
           if (otg::is_error(otg::calculate(in, fresh, &reason))) {
             return scenarios::failure_line(original, fmt("cycle %.0f: ", k) + reason);

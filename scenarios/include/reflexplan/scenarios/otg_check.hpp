@@ -19,12 +19,12 @@ namespace reflexplan::scenarios {
 
 /// Tolerances (each relative to max(1, |reference value|)) and what to check.
 struct CheckOptions {
-  double position_tolerance = 1e-8;      ///< final position
-  double velocity_tolerance = 1e-8;      ///< final velocity
-  double acceleration_tolerance = 1e-10; ///< final acceleration
-  double limit_tolerance = 1e-9;         ///< velocity, acceleration and jerk limits
-  double time_tolerance = 1e-9;          ///< synchronization instant and time-optimality
-  double evaluation_tolerance = 1e-9;    ///< Trajectory::at_time against the checker's integration
+  double position_tolerance = 1e-8;       ///< final position
+  double velocity_tolerance = 1e-8;       ///< final velocity
+  double acceleration_tolerance = 1e-10;  ///< final acceleration
+  double limit_tolerance = 1e-9;          ///< velocity, acceleration and jerk limits
+  double time_tolerance = 1e-9;           ///< synchronization instant and time-optimality
+  double evaluation_tolerance = 1e-9;     ///< Trajectory::at_time against the checker's integration
   /// Uniform samples of Trajectory::at_time over [0, duration] per DOF (0: boundaries only).
   int dense_samples = 64;
   /// Check that `duration` is the smallest unblocked duration >= every minimum (criterion i).
@@ -55,5 +55,11 @@ bool bit_identical(const otg::Trajectory& a, const otg::Trajectory& b);
 /// Mirrors a problem through the origin (positions, velocities, accelerations negated; the
 /// directional limits swapped). The mirrored problem has the same durations.
 otg::Input mirrored(const otg::Input& input);
+
+/// The conditioning floor (s) of a recalculated finish instant: a state on a trajectory is known
+/// to rounding (its velocity to about eps·V), and where arcs of the remaining profile end together
+/// the remaining time depends on the square root of that error: max over enabled DOFs of
+/// sqrt(8·eps·V/J), V the larger velocity limit magnitude, J the jerk limit.
+double recalculation_time_floor(const otg::Input& input);
 
 }  // namespace reflexplan::scenarios
