@@ -592,15 +592,14 @@ struct Step1Context {
   DofLimits l;    // mirrored limits
 };
 
-// Family NONE: +J t1, -J t35, +J t7.
-double family_none(const Step1Context& c, double t1, Profile* out) {
+// The member +J t1, [hold t2,] -J td, +J tu (NONE without the hold; ACC0 with it, t1 up to amax):
+// its end position residual, and its segments into `out` when given.
+double arcs_member(const Step1Context& c, double t1, bool hold, double t2, double td, double tu, Profile* out) {
   const double J = c.l.jerk;
-  const State s1 = integrate(c.s, J, t1);
-  double td, tu;
-  if (!tail_down_up(s1.velocity, s1.acceleration, c.vf, c.l, td, tu)) return kNaN;
-  const State e = integrate(integrate(s1, -J, td), J, tu);
+  const State e = integrate(integrate(integrate(integrate(c.s, J, t1), 0.0, t2), -J, td), J, tu);
   if (out) {
     out->push(t1, J);
+    if (hold) out->push(t2, 0.0);
     out->push(td, -J);
     out->push(tu, J);
     snap_tail(*out, c.vf);
@@ -608,23 +607,22 @@ double family_none(const Step1Context& c, double t1, Profile* out) {
   return e.position - c.pf;
 }
 
+// Family NONE: +J t1, -J t35, +J t7.
+double family_none(const Step1Context& c, double t1, Profile* out) {
+  const State s1 = integrate(c.s, c.l.jerk, t1);
+  double td, tu;
+  if (!tail_down_up(s1.velocity, s1.acceleration, c.vf, c.l, td, tu)) return kNaN;
+  return arcs_member(c, t1, false, 0.0, td, tu, out);
+}
+
 // Family ACC0: +J up to amax, plateau t2, -J, +J.
 double family_acc0(const Step1Context& c, double t2, Profile* out) {
   const double J = c.l.jerk;
   const double t1 = std::max(0.0, (c.l.amax - c.s.acceleration) / J);
-  const State s1 = integrate(c.s, J, t1);
-  const State s2 = integrate(s1, 0.0, t2);
+  const State s2 = integrate(integrate(c.s, J, t1), 0.0, t2);
   double td, tu;
   if (!tail_down_up(s2.velocity, s2.acceleration, c.vf, c.l, td, tu)) return kNaN;
-  const State e = integrate(integrate(s2, -J, td), J, tu);
-  if (out) {
-    out->push(t1, J);
-    out->push(t2, 0.0);
-    out->push(td, -J);
-    out->push(tu, J);
-    snap_tail(*out, c.vf);
-  }
-  return e.position - c.pf;
+  return arcs_member(c, t1, true, t2, td, tu, out);
 }
 
 // Family ACC1: +J t1, -J down to amin, plateau t6, +J to zero.
@@ -709,14 +707,7 @@ double family_none_u(const Step1Context& c, double u, double a1_sign, Profile* o
   const double a1 = a1_sign * std::sqrt(std::max(0.0, u * u - C));
   const double t1 = (a1 - a0) / J, td = (a1 - u) / J, tu = -u / J;
   if (!(t1 >= 0.0 && td >= 0.0 && tu >= 0.0)) return kNaN;
-  const State e = integrate(integrate(integrate(c.s, J, t1), -J, td), J, tu);
-  if (out) {
-    out->push(t1, J);
-    out->push(td, -J);
-    out->push(tu, J);
-    snap_tail(*out, c.vf);
-  }
-  return e.position - c.pf;
+  return arcs_member(c, t1, false, 0.0, td, tu, out);
 }
 
 // Family ACC0 parametrized by the tail's bottom acceleration u instead of the plateau t2 (the same
@@ -731,15 +722,7 @@ double family_acc0_u(const Step1Context& c, double u, Profile* out) {
   const double v2 = c.vf + (2.0 * u * u - a * a) / (2.0 * J);
   const double t2 = (v2 - s1.velocity) / a, td = (a - u) / J, tu = -u / J;
   if (!(t2 >= 0.0 && td >= 0.0 && tu >= 0.0)) return kNaN;
-  const State e = integrate(integrate(integrate(s1, 0.0, t2), -J, td), J, tu);
-  if (out) {
-    out->push(t1, J);
-    out->push(t2, 0.0);
-    out->push(td, -J);
-    out->push(tu, J);
-    snap_tail(*out, c.vf);
-  }
-  return e.position - c.pf;
+  return arcs_member(c, t1, true, t2, td, tu, out);
 }
 
 // Secant iterations on g(u) from the tail's u of a member found in the family's own parameter;
