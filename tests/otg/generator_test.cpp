@@ -235,6 +235,22 @@ std::string run_with_switch(const otg::Input& start, const otg::Input& next, dou
   return fmt("did not finish %.0f cycles after the switch (new duration %.17g)", cycles_after, new_duration);
 }
 
+// Runs `a` through the generator at a cycle giving about 300 cycles, switching to `b` (targets
+// and/or limits) at a random cycle; "" or the failure with both problems.
+std::string switch_at_random_cycle(const otg::Input& a, const otg::Input& b, scenarios::Random& r, const char* what,
+                                   const char* next_label) {
+  otg::Trajectory t(a.dofs());
+  std::string reason;
+  if (otg::is_error(otg::calculate(a, t, &reason))) return scenarios::failure_line(a, reason);
+  if (!std::isfinite(t.duration)) return scenarios::failure_line(a, "duration not finite");
+  const double dt = cycle_for(t.duration, 300);
+  const long long at = 1 + static_cast<long long>(r.uniform() * std::max(1.0, t.duration / dt));
+  const std::string e = run_with_switch(a, b, dt, at);
+  if (e.empty()) return e;
+  return scenarios::failure_line(a, std::string(what) + fmt(" at cycle %.0f, dt %.17g: ", at, dt) + e + "\n" +
+                                        next_label + " " + scenarios::otg_input_line(b));
+}
+
 TEST(OtgGenerator, TargetSwitchMidMotion) {
   run_problems(
       "target-switch", 13, problem_count(3000),
@@ -251,16 +267,7 @@ TEST(OtgGenerator, TargetSwitchMidMotion) {
         for (std::size_t d = 0; d < b.dofs(); ++d) {
           b.target_velocity[d] = std::clamp(b.target_velocity[d], b.min_velocity_of(d), b.max_velocity[d]);
         }
-        otg::Trajectory t(a.dofs());
-        std::string reason;
-        if (otg::is_error(otg::calculate(a, t, &reason))) return scenarios::failure_line(a, reason);
-        if (!std::isfinite(t.duration)) return scenarios::failure_line(a, "duration not finite");
-        const double dt = cycle_for(t.duration, 300);
-        const long long at = 1 + static_cast<long long>(r.uniform() * std::max(1.0, t.duration / dt));
-        const std::string e = run_with_switch(a, b, dt, at);
-        return e.empty() ? e
-                         : scenarios::failure_line(a, fmt("switch at cycle %.0f, dt %.17g: ", at, dt) + e +
-                                                          "\nswitch to " + scenarios::otg_input_line(b));
+        return switch_at_random_cycle(a, b, r, "switch", "switch to");
       },
       0.0);
 }
@@ -282,16 +289,7 @@ TEST(OtgGenerator, LimitChangeMidMotion) {
           if (b.min_acceleration) (*b.min_acceleration)[d] *= r.uniform(0.2, 2.0);
           b.target_velocity[d] = std::clamp(b.target_velocity[d], b.min_velocity_of(d), b.max_velocity[d]);
         }
-        otg::Trajectory t(a.dofs());
-        std::string reason;
-        if (otg::is_error(otg::calculate(a, t, &reason))) return scenarios::failure_line(a, reason);
-        if (!std::isfinite(t.duration)) return scenarios::failure_line(a, "duration not finite");
-        const double dt = cycle_for(t.duration, 300);
-        const long long at = 1 + static_cast<long long>(r.uniform() * std::max(1.0, t.duration / dt));
-        const std::string e = run_with_switch(a, b, dt, at);
-        return e.empty() ? e
-                         : scenarios::failure_line(a, fmt("limit change at cycle %.0f, dt %.17g: ", at, dt) + e +
-                                                          "\nnew limits " + scenarios::otg_input_line(b));
+        return switch_at_random_cycle(a, b, r, "limit change", "new limits");
       },
       0.0);
 }
