@@ -17,22 +17,13 @@
 #include <numeric>
 #include <vector>
 
-#include "reflexplan/planner/planner.hpp"
 #include "duration_bound.hpp"
+#include "reflexplan/planner/planner.hpp"
 #include "scenes.hpp"
 
 namespace {
 
 using namespace reflexplan;
-
-test::Scene make(int which) {
-  switch (which) {
-    case 0: return test::arm_over_table();
-    case 1: return test::base_through_room();
-    case 2: return test::drone_in_geb079();
-    default: return test::mobile_manipulator_reach();
-  }
-}
 
 double median(std::vector<double> v) {
   if (v.empty()) return 0.0;
@@ -41,7 +32,7 @@ double median(std::vector<double> v) {
 }
 
 void BM_Plan(benchmark::State& state) {
-  test::Scene s = make(static_cast<int>(state.range(0)));
+  test::Scene s = test::shipped_scene(static_cast<int>(state.range(0)));
   planner::Planner p(*s.world);
   std::vector<double> plan_t, simp_t, total_t, par_t;
   std::uint32_t seed = 1;
@@ -73,7 +64,7 @@ void BM_Plan(benchmark::State& state) {
 }
 
 void BM_VelocityVsStopAndGo(benchmark::State& state) {
-  test::Scene s = make(static_cast<int>(state.range(0)));
+  test::Scene s = test::shipped_scene(static_cast<int>(state.range(0)));
   planner::Planner p(*s.world);
   const planner::Limits limits = planner::limits_from(s.model->limits());
   planner::VelocityOptions stop, heuristic;

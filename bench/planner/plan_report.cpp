@@ -7,33 +7,26 @@
 // OPT_SYNC (per-leg synchronization on), OPT_PASSES (optimization passes), PRINT_PATH.
 #include <algorithm>
 #include <chrono>
-#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <numeric>
 #include <random>
 #include <string>
 #include <vector>
 
-#include "reflexplan/planner/planner.hpp"
 #include "duration_bound.hpp"
+#include "reflexplan/planner/planner.hpp"
 #include "scenes.hpp"
 
 using namespace reflexplan;
 
 namespace {
 
-test::Scene make(int which) {
-  switch (which) {
-    case 0: return test::arm_over_table();
-    case 1: return test::base_through_room();
-    case 2: return test::drone_in_geb079();
-    default: return test::mobile_manipulator_reach();
-  }
+double sum(const std::vector<double>& v) {
+  return std::accumulate(v.begin(), v.end(), 0.0);
 }
-
-double sum(const std::vector<double>& v) { return std::accumulate(v.begin(), v.end(), 0.0); }
 
 double median(std::vector<double> v) {
   if (v.empty()) return 0.0;
@@ -46,7 +39,7 @@ double median(std::vector<double> v) {
 // Mean cost of one CollisionWorld::check at random configurations inside the sampling bounds.
 void check_costs() {
   for (int which = 0; which < 4; ++which) {
-    test::Scene s = make(which);
+    test::Scene s = test::shipped_scene(which);
     const auto& m = *s.model;
     std::mt19937 rng(1);
     std::vector<double> q(m.dof());
@@ -78,7 +71,7 @@ int main(int argc, char** argv) {
   if (scenes.empty()) scenes = {0, 1, 2, 3};
   using Clock = std::chrono::steady_clock;
   for (int which : scenes) {
-    test::Scene s = make(which);
+    test::Scene s = test::shipped_scene(which);
     planner::Planner p(*s.world);
     const planner::Limits limits = planner::limits_from(s.model->limits());
     planner::VelocityOptions stop, heur, opt;
@@ -136,20 +129,26 @@ int main(int argc, char** argv) {
       std::string edges;
       for (std::size_t k = 1; k < path.size(); ++k) {
         double l = 0;
-        for (std::size_t j = 0; j < path[k].size(); ++j) l += (path[k][j] - path[k - 1][j]) * (path[k][j] - path[k - 1][j]);
+        for (std::size_t j = 0; j < path[k].size(); ++j)
+          l += (path[k][j] - path[k - 1][j]) * (path[k][j] - path[k - 1][j]);
         edges += " " + std::to_string(std::sqrt(l)).substr(0, 5);
       }
-      std::printf("seed %2d: %zu vertices, edges [%s ], bound %.3f, stop-and-go %.3f s, heuristic %.3f (%.3f), optimized %.3f (%.3f), "
-                  "retry %zu plan %.1f ms simp %.1f ms (cpu %.1f ms, %zu checks) par %.1f/%.1f ms, otg %zu, sweeps %zu\n",
-                  seed, path.size(), edges.c_str(), lb / ta, ta, tb, tb / ta, tc, tc / ta, geo.plan.lazy_retries, 1e3 * geo.plan.planning_time,
-                  1e3 * geo.plan.simplification_time, 1e3 * cpu, checks, 1e3 * std::chrono::duration<double>(t2 - t1).count(),
-                  1e3 * std::chrono::duration<double>(t3 - t2).count(), c.otg_calculations, c.sweeps);
+      std::printf(
+          "seed %2d: %zu vertices, edges [%s ], bound %.3f, stop-and-go %.3f s, heuristic %.3f (%.3f), optimized %.3f "
+          "(%.3f), "
+          "retry %zu plan %.1f ms simp %.1f ms (cpu %.1f ms, %zu checks) par %.1f/%.1f ms, otg %zu, sweeps %zu\n",
+          seed, path.size(), edges.c_str(), lb / ta, ta, tb, tb / ta, tc, tc / ta, geo.plan.lazy_retries,
+          1e3 * geo.plan.planning_time, 1e3 * geo.plan.simplification_time, 1e3 * cpu, checks,
+          1e3 * std::chrono::duration<double>(t2 - t1).count(), 1e3 * std::chrono::duration<double>(t3 - t2).count(),
+          c.otg_calculations, c.sweeps);
     }
-    std::printf("-- %s: bound %.3f, ratio heuristic %.3f, optimized %.3f (worst %.3f); vertices %.1f; planning median %.1f ms "
-                "(worst %.1f), simplification %.1f ms, plan+simplify cpu median %.1f ms, parameterization heuristic %.1f ms, optimized %.1f ms\n",
-                s.name.c_str(), sum(r_lb) / r_lb.size(), sum(r_heur) / r_heur.size(), sum(r_opt) / r_opt.size(),
-                *std::max_element(r_opt.begin(), r_opt.end()), sum(verts) / verts.size(), 1e3 * median(t_plan),
-                1e3 * *std::max_element(t_plan.begin(), t_plan.end()), 1e3 * median(t_simp), 1e3 * median(t_cpu), 1e3 * median(t_par_h),
-                1e3 * median(t_par_o));
+    std::printf(
+        "-- %s: bound %.3f, ratio heuristic %.3f, optimized %.3f (worst %.3f); vertices %.1f; planning median %.1f ms "
+        "(worst %.1f), simplification %.1f ms, plan+simplify cpu median %.1f ms, parameterization heuristic %.1f ms, "
+        "optimized %.1f ms\n",
+        s.name.c_str(), sum(r_lb) / r_lb.size(), sum(r_heur) / r_heur.size(), sum(r_opt) / r_opt.size(),
+        *std::max_element(r_opt.begin(), r_opt.end()), sum(verts) / verts.size(), 1e3 * median(t_plan),
+        1e3 * *std::max_element(t_plan.begin(), t_plan.end()), 1e3 * median(t_simp), 1e3 * median(t_cpu),
+        1e3 * median(t_par_h), 1e3 * median(t_par_o));
   }
 }

@@ -6,21 +6,18 @@
 #include <limits>
 #include <sstream>
 
+#include "edge_directions.hpp"
 #include "reflexplan/planner/velocities.hpp"
 
 namespace reflexplan::planner {
 namespace {
 
+using detail::norm;
+
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 bool all_zero(const std::vector<double>& x) {
   return std::all_of(x.begin(), x.end(), [](double v) { return v == 0.0; });
-}
-
-double norm(const std::vector<double>& x) {
-  double s = 0.0;
-  for (double v : x) s += v * v;
-  return std::sqrt(s);
 }
 
 // True when the leg moves on the straight segment from a to b without leaving it (phase-synchronized
@@ -320,17 +317,8 @@ Parameterization parameterize(collision::CollisionWorld& world, const StartState
         const double current = durations[i - 1] + durations[i];
         // Directions: normalized blends of the unit edge directions, and the current direction.
         dirs.clear();
-        std::vector<double> din(dofs), dout(dofs);
-        for (std::size_t j = 0; j < dofs; ++j) {
-          din[j] = positions[i][j] - positions[i - 1][j];
-          dout[j] = positions[i + 1][j] - positions[i][j];
-        }
-        const double lin = norm(din), lout = norm(dout);
-        if (lin < 1e-12 || lout < 1e-12) continue;
-        for (std::size_t j = 0; j < dofs; ++j) {
-          din[j] /= lin;
-          dout[j] /= lout;
-        }
+        std::vector<double> din, dout;
+        if (!detail::unit_edge_directions(positions, i, din, dout)) continue;
         for (double w : kWeights) {
           for (std::size_t j = 0; j < dofs; ++j) d[j] = (1.0 - w) * din[j] + w * dout[j];
           const double l = norm(d);

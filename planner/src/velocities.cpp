@@ -1,5 +1,7 @@
 #include "reflexplan/planner/velocities.hpp"
 
+#include "edge_directions.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -7,11 +9,7 @@
 namespace reflexplan::planner {
 namespace {
 
-double norm(const std::vector<double>& x) {
-  double s = 0.0;
-  for (double v : x) s += v * v;
-  return std::sqrt(s);
-}
+using detail::norm;
 
 // Distance a jerk-limited motion (jerk j, acceleration a) covers from rest to speed s along a line
 // with a symmetric acceleration profile: the mean speed is s/2.
@@ -23,8 +21,8 @@ double distance_to_speed(double s, double a, double j) {
 }  // namespace
 
 std::vector<std::vector<double>> nominal_velocities(const std::vector<std::vector<double>>& positions,
-                                                    const std::vector<double>& start_velocity,
-                                                    const Limits& limits, double scale) {
+                                                    const std::vector<double>& start_velocity, const Limits& limits,
+                                                    double scale) {
   const std::size_t n = positions.size();
   std::vector<std::vector<double>> out(n);
   if (n == 0) return out;
@@ -32,18 +30,12 @@ std::vector<std::vector<double>> nominal_velocities(const std::vector<std::vecto
   for (auto& v : out) v.assign(dofs, 0.0);
   if (!start_velocity.empty()) out[0] = start_velocity;
   for (std::size_t i = 1; i + 1 < n; ++i) {
-    std::vector<double> din(dofs), dout(dofs);
-    for (std::size_t j = 0; j < dofs; ++j) {
-      din[j] = positions[i][j] - positions[i - 1][j];
-      dout[j] = positions[i + 1][j] - positions[i][j];
-    }
-    const double lin = norm(din), lout = norm(dout);
-    if (lin < 1e-12 || lout < 1e-12) continue;
+    std::vector<double> din, dout;
+    double lengths[2];
+    if (!detail::unit_edge_directions(positions, i, din, dout, lengths)) continue;
     double cosine = 0.0;
     std::vector<double> b(dofs);
     for (std::size_t j = 0; j < dofs; ++j) {
-      din[j] /= lin;
-      dout[j] /= lout;
       cosine += din[j] * dout[j];
       b[j] = din[j] + dout[j];
     }
@@ -61,7 +53,7 @@ std::vector<std::vector<double>> nominal_velocities(const std::vector<std::vecto
     }
     if (!std::isfinite(v_line)) continue;
     // Speed reachable from rest over half the shorter edge (bisection on the monotone distance).
-    const double half = std::min(lin, lout);
+    const double half = std::min(lengths[0], lengths[1]);
     double lo = 0.0, hi = v_line;
     if (distance_to_speed(hi, a_line, j_line) > half) {
       for (int it = 0; it < 60; ++it) {

@@ -77,4 +77,19 @@ inline Scene mobile_manipulator_reach(std::optional<double> padding = std::nullo
   return scenario_scene("mobile-manipulator-reach.yaml", padding);
 }
 
+// Shipped scene `which`: 0 arm6 over a table, 1 base through the room, 2 drone in geb079, otherwise
+// the mobile manipulator (the order of the tests' parameters and the benchmarks' arguments).
+inline Scene shipped_scene(int which, std::optional<double> padding = std::nullopt) {
+  switch (which) {
+    case 0:
+      return arm_over_table(padding);
+    case 1:
+      return base_through_room(padding);
+    case 2:
+      return drone_in_geb079(padding);
+    default:
+      return mobile_manipulator_reach(padding);
+  }
+}
+
 }  // namespace reflexplan::test

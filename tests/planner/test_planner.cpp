@@ -34,19 +34,6 @@ PlannerOptions options_for(const Scene& s, std::uint32_t seed) {
   return o;
 }
 
-Scene make_scene(int which, double padding) {
-  switch (which) {
-    case 0:
-      return arm_over_table(padding);
-    case 1:
-      return base_through_room(padding);
-    case 2:
-      return drone_in_geb079(padding);
-    default:
-      return mobile_manipulator_reach(padding);
-  }
-}
-
 // Samples the execution every `dt` seconds (and at its end) and checks it against the unpadded
 // world, the joint position limits and the OTG limits. Returns "" or the first violation.
 std::string check_execution(const planner::Plan& plan, collision::CollisionWorld& truth, double dt = 0.001) {
@@ -85,8 +72,8 @@ class ShippedScenes : public ::testing::TestWithParam<int> {};
 TEST_P(ShippedScenes, PlanSucceedsAndOneMillisecondExecutionIsSafe) {
   const std::uint32_t seed = seed_or(3);
   SCOPED_TRACE("seed = " + std::to_string(seed) + " (set REFLEXPLAN_TEST_SEED to reproduce)");
-  Scene s = make_scene(GetParam(), GetParam() == 0 ? 0.01 : GetParam() == 2 ? 0.03 : 0.02);
-  Scene truth = make_scene(GetParam(), 0.0);  // the true, unpadded geometry
+  Scene s = shipped_scene(GetParam(), GetParam() == 0 ? 0.01 : GetParam() == 2 ? 0.03 : 0.02);
+  Scene truth = shipped_scene(GetParam(), 0.0);  // the true, unpadded geometry
   SCOPED_TRACE(s.name);
   planner::Planner p(*s.world);
   const auto out = p.plan({s.start, {}, {}}, s.goal, options_for(s, seed));

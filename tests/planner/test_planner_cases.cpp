@@ -319,7 +319,9 @@ TEST(Planner, LazyChecksEndInCertifiedEdges) {
       std::vector<std::vector<double>> path;
       const auto out = p.plan_path(s.start, s.goal, o, path);
       ASSERT_TRUE(out.ok()) << out.message;
-      if (lazy == 1) EXPECT_EQ(out.plan.lazy_retries, 0u);
+      if (lazy == 1) {
+        EXPECT_EQ(out.plan.lazy_retries, 0u);
+      }
       fallbacks += out.plan.lazy_retries > 0 ? 1 : 0;
       for (std::size_t k = 1; k < path.size(); ++k)
         EXPECT_TRUE(s.world->check_segment(path[k - 1], path[k]).collision_free);
