@@ -10,6 +10,7 @@ add_library(reflexplan_planner
   src/velocities.cpp
   src/execution.cpp
   src/parameterize.cpp
+  src/joint_straightening.cpp
   src/planner.cpp
   src/json.cpp
 )

@@ -4,7 +4,8 @@
 // Usage: plan_report [SEEDS] [SCENE...] (scenes 0 arm, 1 base, 2 drone, 3 mobile manipulator), or
 // plan_report --checks (mean cost of one collision check at random configurations).
 // Environment: PLAN_RANGE, PLAN_PLANNER, PLAN_LAZY (PlannerOptions range, planner, lazy_factor),
-// OPT_SYNC (per-leg synchronization on), OPT_PASSES (optimization passes), PRINT_PATH.
+// PLAN_NO_JOINTS (straighten_joints off), OPT_SYNC (per-leg synchronization on), OPT_PASSES (optimization passes),
+// PRINT_PATH.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -79,7 +80,7 @@ int main(int argc, char** argv) {
     heur.optimize = false;
     if (std::getenv("OPT_SYNC")) opt.per_leg_synchronization = true;
     if (const char* r = std::getenv("OPT_PASSES")) opt.optimization_passes = static_cast<unsigned>(std::atoi(r));
-    std::vector<double> r_lb, t_cpu, r_heur, r_opt, t_plan, t_simp, t_par_h, t_par_o, verts;
+    std::vector<double> d_stop, d_opt, r_lb, t_cpu, r_heur, r_opt, t_plan, t_simp, t_par_h, t_par_o, verts;
     std::printf("== %s\n", s.name.c_str());
     for (int seed = 1; seed <= seeds; ++seed) {
       planner::PlannerOptions o;
@@ -89,6 +90,7 @@ int main(int argc, char** argv) {
       if (const char* r = std::getenv("PLAN_RANGE")) o.range = std::atof(r);
       if (const char* r = std::getenv("PLAN_PLANNER")) o.planner = r;
       if (const char* r = std::getenv("PLAN_LAZY")) o.lazy_factor = static_cast<unsigned>(std::atoi(r));
+      if (std::getenv("PLAN_NO_JOINTS")) o.straighten_joints = false;
       std::vector<std::vector<double>> path;
       const std::size_t checks0 = s.world->check_count();
       const auto c0 = std::clock();
@@ -111,6 +113,8 @@ int main(int argc, char** argv) {
         continue;
       }
       const double ta = sum(a.leg_durations), tb = sum(b.leg_durations), tc = sum(c.leg_durations);
+      d_stop.push_back(ta);
+      d_opt.push_back(tc);
       r_heur.push_back(tb / ta);
       r_opt.push_back(tc / ta);
       const double lb = test::duration_lower_bound(path, limits);
@@ -142,13 +146,16 @@ int main(int argc, char** argv) {
           1e3 * std::chrono::duration<double>(t2 - t1).count(), 1e3 * std::chrono::duration<double>(t3 - t2).count(),
           c.otg_calculations, c.sweeps);
     }
+    std::vector<double> t_total(t_plan.size());
+    for (std::size_t i = 0; i < t_plan.size(); ++i) t_total[i] = t_plan[i] + t_simp[i];
     std::printf(
-        "-- %s: bound %.3f, ratio heuristic %.3f, optimized %.3f (worst %.3f); vertices %.1f; planning median %.1f ms "
-        "(worst %.1f), simplification %.1f ms, plan+simplify cpu median %.1f ms, parameterization heuristic %.1f ms, "
-        "optimized %.1f ms\n",
+        "-- %s: bound %.3f, ratio heuristic %.3f, optimized %.3f (worst %.3f); mean duration stop-and-go %.3f s, "
+        "optimized %.3f s; vertices %.1f; planning median %.1f ms (worst %.1f), simplification %.1f ms, "
+        "planning+simplification median %.1f ms, plan+simplify cpu median %.1f ms, parameterization heuristic "
+        "%.1f ms, optimized %.1f ms\n",
         s.name.c_str(), sum(r_lb) / r_lb.size(), sum(r_heur) / r_heur.size(), sum(r_opt) / r_opt.size(),
-        *std::max_element(r_opt.begin(), r_opt.end()), sum(verts) / verts.size(), 1e3 * median(t_plan),
-        1e3 * *std::max_element(t_plan.begin(), t_plan.end()), 1e3 * median(t_simp), 1e3 * median(t_cpu),
-        1e3 * median(t_par_h), 1e3 * median(t_par_o));
+        *std::max_element(r_opt.begin(), r_opt.end()), sum(d_stop) / d_stop.size(), sum(d_opt) / d_opt.size(),
+        sum(verts) / verts.size(), 1e3 * median(t_plan), 1e3 * *std::max_element(t_plan.begin(), t_plan.end()),
+        1e3 * median(t_simp), 1e3 * median(t_total), 1e3 * median(t_cpu), 1e3 * median(t_par_h), 1e3 * median(t_par_o));
   }
 }

@@ -26,8 +26,7 @@ class LeadingDofsProjection : public ob::ProjectionEvaluator {
  public:
   LeadingDofsProjection(const ob::StateSpace* space, const ConfigurationSpace& cs, std::vector<double> lower,
                         std::vector<double> upper)
-      : ob::ProjectionEvaluator(space), cs_(cs), lower_(std::move(lower)), upper_(std::move(upper)),
-        q_(cs.dofs()) {}
+      : ob::ProjectionEvaluator(space), cs_(cs), lower_(std::move(lower)), upper_(std::move(upper)), q_(cs.dofs()) {}
   unsigned int getDimension() const override { return static_cast<unsigned>(lower_.size()); }
   void defaultCellSizes() override {
     cellSizes_.resize(lower_.size());
@@ -159,9 +158,54 @@ bool segment_free(collision::CollisionWorld& world, std::span<const double> a, s
   return true;
 }
 
+bool segments_free(collision::CollisionWorld& world, std::span<const Segment> segments, std::vector<double>& q) {
+  const auto& o = world.options();
+  const double step = o.self_padding > 0.0 ? std::min(o.padding, o.self_padding) : o.padding;
+  struct Grid {
+    std::size_t intervals, stride;
+  };
+  std::vector<Grid> grids;
+  grids.reserve(segments.size());
+  for (const Segment& e : segments) {
+    const double d = world.model().max_displacement(e.a, e.b);
+    if (!std::isfinite(d)) return false;
+    const std::size_t intervals = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(d / step)));
+    std::size_t top = 1;
+    while (top * 2 <= intervals) top *= 2;
+    grids.push_back({intervals, top});
+  }
+  auto sample_free = [&](const Segment& e, std::size_t i, std::size_t intervals) {
+    const double s = static_cast<double>(i) / static_cast<double>(intervals);
+    q.resize(e.a.size());
+    for (std::size_t j = 0; j < e.a.size(); ++j) q[j] = e.a[j] + s * (e.b[j] - e.a[j]);
+    return !world.check(q).collision();
+  };
+  for (std::size_t k = 0; k < segments.size(); ++k)
+    if (!sample_free(segments[k], grids[k].intervals, grids[k].intervals)) return false;
+  // Level by level: at its first level a segment visits the multiples of its top stride, then each
+  // level halves the stride and visits the odd multiples.
+  for (bool first = true, any = true; any; first = false) {
+    any = false;
+    for (std::size_t k = 0; k < segments.size(); ++k) {
+      Grid& g = grids[k];
+      if (g.stride == 0) continue;
+      any = true;
+      for (std::size_t i = g.stride; i < g.intervals; i += first ? g.stride : 2 * g.stride)
+        if (!sample_free(segments[k], i, g.intervals)) return false;
+      g.stride /= 2;
+    }
+  }
+  return true;
+}
+
 CertifiedMotionValidator::CertifiedMotionValidator(const ob::SpaceInformationPtr& si, const ConfigurationSpace& cs,
                                                    collision::CollisionWorld& world, unsigned coarseness)
-    : ob::MotionValidator(si), cs_(cs), world_(world), coarseness_(coarseness), a_(cs.dofs()), b_(cs.dofs()),
+    : ob::MotionValidator(si),
+      cs_(cs),
+      world_(world),
+      coarseness_(coarseness),
+      a_(cs.dofs()),
+      b_(cs.dofs()),
       q_(cs.dofs()) {}
 
 void CertifiedMotionValidator::endpoints(const ob::State* s1, const ob::State* s2) const {

@@ -76,6 +76,18 @@ class CertifiedMotionValidator : public ompl::base::MotionValidator {
 bool segment_free(collision::CollisionWorld& world, std::span<const double> a, std::span<const double> b,
                   std::vector<double>& q, unsigned coarseness = 1);
 
+/// One straight segment a -> b of a path (views into the caller's vertices).
+struct Segment {
+  std::span<const double> a, b;
+};
+
+/// The certified check of several segments at once: exactly the samples of
+/// CollisionWorld::check_segment of each (the same certificate), the end samples b of all segments
+/// first, then all segments together level by level coarse to fine, so that a colliding sample on
+/// any of them rejects early. Each `a` must be valid (not checked again); each `b` is checked. True
+/// when all are free.
+bool segments_free(collision::CollisionWorld& world, std::span<const Segment> segments, std::vector<double>& q);
+
 /// Wraps an angle to [-pi, pi).
 double wrap_angle(double x);
 

@@ -30,6 +30,7 @@
 #include <ompl/util/RandomNumbers.h>
 
 #include "configuration_space.hpp"
+#include "joint_straightening.hpp"
 
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
@@ -406,6 +407,19 @@ PlanOutcome Planner::plan_path_once(std::span<const double> from, std::span<cons
       return out;
     }
     return fail(PlanError::no_solution, certification_failure);
+  }
+  // Joint-wise straightening of the certified path: fewer joint reversals, every changed edge
+  // certified again (joint_straightening.hpp).
+  if (options.simplify && options.straighten_joints && raw.size() > 2) {
+    std::vector<bool> continuous(n);
+    for (std::size_t j = 0; j < n; ++j) continuous[j] = cs.continuous(j);
+    const Limits limits = limits_from(options.limits.empty() ? model.limits() : options.limits);
+    detail::straighten_joints(
+        world_, continuous, limits,
+        [&](std::span<const double> q) {
+          return world_.within_limits(q) && limit_violation(model, q, options.bounds, "").empty();
+        },
+        raw);
   }
   out.plan.simplification_time = seconds_since(t1);
   path = std::move(raw);

@@ -38,14 +38,14 @@ struct Milestone {
 /// The explicit failures of `Planner::plan`. Each comes with a message that names the item at fault.
 enum class PlanError {
   none = 0,
-  invalid_input,           ///< sizes, non-finite values, unknown planner name, bad option
-  start_outside_limits,    ///< a start position beyond its joint's limits (or the sampling bounds)
-  goal_outside_limits,     ///< a goal position beyond its joint's limits (or the sampling bounds)
-  start_in_collision,      ///< the start configuration collides (names link and obstacle/map)
-  goal_in_collision,       ///< the goal configuration collides (names link and obstacle/map)
-  start_motion_unsafe,     ///< from the moving start the robot cannot stop / follow the plan safely
-  no_solution,             ///< OMPL found no exact solution within the time budget
-  parameterization_failed, ///< the OTG could not execute the path even with zero velocities (bug)
+  invalid_input,            ///< sizes, non-finite values, unknown planner name, bad option
+  start_outside_limits,     ///< a start position beyond its joint's limits (or the sampling bounds)
+  goal_outside_limits,      ///< a goal position beyond its joint's limits (or the sampling bounds)
+  start_in_collision,       ///< the start configuration collides (names link and obstacle/map)
+  goal_in_collision,        ///< the goal configuration collides (names link and obstacle/map)
+  start_motion_unsafe,      ///< from the moving start the robot cannot stop / follow the plan safely
+  no_solution,              ///< OMPL found no exact solution within the time budget
+  parameterization_failed,  ///< the OTG could not execute the path even with zero velocities (bug)
 };
 
 /// "none", "invalid_input", "start_outside_limits", ...
@@ -102,6 +102,13 @@ struct PlannerOptions {
   /// Path simplification (OMPL vertex reduction + shortcutting with fixed step counts, then a
   /// greedy farthest-visible-vertex pass). Deterministic for a given seed.
   bool simplify = true;
+  /// After the simplification and the certification of the final edges: joint-wise straightening
+  /// (per joint, a straight run from start to goal, holding its start or goal value, or its
+  /// monotone fit; then filling single excursions where a joint reverses; then vertex removal),
+  /// each change taken only when it adds no joint reversal, shortens the estimated execution by at
+  /// least 0.1 % and every edge it touches passes the certified segment check. No joint's travel
+  /// or reversal count grows. Needs `simplify`. Deterministic.
+  bool straighten_joints = true;
   /// Try the straight segment start -> goal first (certified check); when it is free, OMPL is not
   /// called and the path has two vertices.
   bool try_direct = true;
@@ -144,9 +151,9 @@ struct Plan {
   }
   /// Duration of each OTG leg milestones[h-1] -> milestones[h], h = 1.. (s).
   std::vector<double> leg_durations;
-  double executed_duration = 0.0;      ///< sum of leg durations (s)
-  double path_length = 0.0;            ///< Euclidean length of the milestone polyline in q (m, rad)
-  double planning_time = 0.0;          ///< OMPL set-up and solve, or the direct-segment check (s, wall clock)
+  double executed_duration = 0.0;  ///< sum of leg durations (s)
+  double path_length = 0.0;        ///< Euclidean length of the milestone polyline in q (m, rad)
+  double planning_time = 0.0;      ///< OMPL set-up and solve, or the direct-segment check (s, wall clock)
   /// Path simplification and the certification of every final edge (s).
   double simplification_time = 0.0;
   /// Lazy-check fallbacks (PlannerOptions::lazy_factor): 0 none; 1 the lazily simplified path

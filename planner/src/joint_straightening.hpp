@@ -1,0 +1,49 @@
+#pragma once
+// Internal: the joint-wise straightening of a certified path (a post-pass of the simplification).
+#include <cstddef>
+#include <functional>
+#include <span>
+#include <vector>
+
+#include "reflexplan/collision/collision_world.hpp"
+#include "reflexplan/planner/execution.hpp"
+
+namespace reflexplan::planner::detail {
+
+/// Number of reversals of joint j's coordinate sequence along the path (direction changes between
+/// consecutive non-zero moves).
+std::size_t joint_reversals(const std::vector<std::vector<double>>& path, std::size_t j);
+/// Sum over all joints.
+std::size_t joint_reversals(const std::vector<std::vector<double>>& path);
+
+/// Time-optimal jerk-limited rest-to-rest duration over distance d >= 0 (closed form).
+double rest_to_rest_duration(double d, double v, double a, double jerk);
+
+/// The cost the straightening minimizes: the stop-and-go duration of the path (rest to rest on
+/// every edge, phase synchronized = time-optimal along the line with the line-scaled limits) plus
+/// the duration lower bound of any execution through the vertices (each joint stops where its
+/// coordinate sequence reverses; the largest per-joint sum over its monotone runs).
+double straightening_cost(const std::vector<std::vector<double>>& path, const Limits& limits);
+
+struct JointStraighteningStats {
+  std::size_t accepted = 0;  ///< accepted per-joint changes (whole joint or one vertex)
+  std::size_t rejected = 0;  ///< candidates that failed a certified edge check
+  std::size_t removed = 0;   ///< vertices removed afterwards
+};
+
+/// Post-pass on a path whose every edge is certified free (CollisionWorld::check_segment): per
+/// joint (largest excess travel first), replace its interior coordinates by a straight run from
+/// the start to the goal value (linear in the path's arc length), by holding the start or the goal
+/// value, or by the monotone (isotonic) fit clamped between start and goal; for a continuous joint
+/// the goal value may move by multiples of 2π (the short way round). Then, per joint and interior
+/// vertex where the joint reverses, clamp it to the nearer neighbour's value; then remove vertices
+/// whose neighbours see each other. A change is taken only when it does not increase the total
+/// number of joint reversals nor `straightening_cost`, every changed vertex is `admissible`
+/// (limits, sampling bounds) and every edge it touches passes the certified check (`segments_free`,
+/// the samples of check_segment) — so every edge of the result is certified. Deterministic.
+JointStraighteningStats straighten_joints(collision::CollisionWorld& world, const std::vector<bool>& continuous,
+                                          const Limits& limits,
+                                          const std::function<bool(std::span<const double>)>& admissible,
+                                          std::vector<std::vector<double>>& path);
+
+}  // namespace reflexplan::planner::detail
