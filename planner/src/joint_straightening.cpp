@@ -90,6 +90,7 @@ namespace {
 // much: changes that only tidy joints that never limit the motion cost certified checks of every
 // edge (about 30 ms per mobile-manipulator plan) and gained about 1 % of executed duration there.
 constexpr double kMinGain = 1e-3;
+constexpr double kFillFractions[] = {1.0, 0.5, 0.25};
 
 // The monotone least-squares fit of x (non-decreasing when `up`, else non-increasing), by pool
 // adjacent violators.
@@ -266,12 +267,16 @@ JointStraighteningStats straighten_joints(collision::CollisionWorld& world, cons
         while (l > 0 && up * (path[l][j] - path[l - 1][j]) >= 0.0) --l;
         while (r + 1 < mm && up * (path[r][j] - path[r + 1][j]) >= 0.0) ++r;
         const double level = up > 0.0 ? std::max(path[l][j], path[r][j]) : std::min(path[l][j], path[r][j]);
-        Path cand = path;
-        for (std::size_t i = l + 1; i < r; ++i)
-          if (up * (cand[i][j] - level) > 0.0) cand[i][j] = level;
-        std::size_t rv;
-        double co;
-        if (no_worse(cand, rv, co) && rv < reversals) take(cand, rv, co);
+        // The whole excursion, else its tip (half, a quarter of the way to the level).
+        for (double alpha : kFillFractions) {
+          const double h = b + alpha * (level - b);
+          Path cand = path;
+          for (std::size_t i = l + 1; i < r; ++i)
+            if (up * (cand[i][j] - h) > 0.0) cand[i][j] = h;
+          std::size_t rv;
+          double co;
+          if (no_worse(cand, rv, co) && take(cand, rv, co)) break;
+        }
       }
     }
 

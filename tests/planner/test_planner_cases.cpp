@@ -337,6 +337,75 @@ TEST(Planner, LazyChecksEndInCertifiedEdges) {
   EXPECT_EQ(p.plan({s.start, {}, {}}, s.goal, bad).error, PlanError::invalid_input);
 }
 
+// Per joint along a polyline: direction changes between consecutive non-zero moves, and travel.
+std::size_t reversals_of(const std::vector<std::vector<double>>& path, std::size_t j) {
+  std::size_t count = 0;
+  int dir = 0;
+  for (std::size_t k = 1; k < path.size(); ++k) {
+    const double d = path[k][j] - path[k - 1][j];
+    if (d == 0.0) continue;
+    if (dir != 0 && (d > 0.0 ? 1 : -1) != dir) ++count;
+    dir = d > 0.0 ? 1 : -1;
+  }
+  return count;
+}
+
+double travel_of(const std::vector<std::vector<double>>& path, std::size_t j) {
+  double t = 0.0;
+  for (std::size_t k = 1; k < path.size(); ++k) t += std::abs(path[k][j] - path[k - 1][j]);
+  return t;
+}
+
+// The joint-wise straightening post-pass (PlannerOptions::straighten_joints) on the same OMPL
+// solution: every edge still passes the full certified check_segment and stays within limits and
+// sampling bounds; same endpoints (the goal modulo 2π); no joint reverses more often or travels
+// farther; repeatable; and on the shipped scenes it does remove reversals.
+TEST(Planner, JointStraighteningKeepsEdgesCertifiedAndAddsNoReversalOrTravel) {
+  std::size_t reversals_before = 0, reversals_after = 0;
+  for (int which = 0; which < 4; ++which) {
+    Scene s = shipped_scene(which);
+    planner::Planner p(*s.world);
+    const std::size_t n = s.model->dof();
+    for (std::uint32_t seed = env_seed(1); seed < env_seed(1) + (which == 3 ? 1 : 3); ++seed) {
+      SCOPED_TRACE(s.name + ", seed " + std::to_string(seed));
+      PlannerOptions o = options_for(s, seed);
+      o.straighten_joints = false;
+      std::vector<std::vector<double>> before, after, again;
+      ASSERT_TRUE(p.plan_path(s.start, s.goal, o, before).ok());
+      o.straighten_joints = true;
+      const auto out = p.plan_path(s.start, s.goal, o, after);
+      ASSERT_TRUE(out.ok()) << out.message;
+      ASSERT_GE(after.size(), 2u);
+      EXPECT_LE(after.size(), before.size());
+      EXPECT_EQ(after.front(), before.front());
+      for (std::size_t j = 0; j < n; ++j) {
+        const auto& l = s.model->limits()[j];
+        if (std::isfinite(l.lower)) {
+          EXPECT_EQ(after.back()[j], s.goal[j]);
+        } else {
+          EXPECT_NEAR(std::remainder(after.back()[j] - s.goal[j], 2.0 * std::numbers::pi), 0.0, 1e-9);
+        }
+        EXPECT_LE(reversals_of(after, j), reversals_of(before, j)) << "joint " << j;
+        EXPECT_LE(travel_of(after, j), travel_of(before, j) + 1e-9) << "joint " << j;
+        reversals_before += reversals_of(before, j);
+        reversals_after += reversals_of(after, j);
+      }
+      for (std::size_t k = 0; k < after.size(); ++k) {
+        EXPECT_TRUE(s.world->within_limits(after[k])) << "vertex " << k;
+        for (std::size_t j = 0; j < n && !s.bounds.empty(); ++j)
+          if (std::isfinite(s.model->limits()[j].lower)) {
+            EXPECT_GE(after[k][j], s.bounds[j].lower);
+            EXPECT_LE(after[k][j], s.bounds[j].upper);
+          }
+        if (k > 0) EXPECT_TRUE(s.world->check_segment(after[k - 1], after[k]).collision_free) << "edge " << k;
+      }
+      ASSERT_TRUE(p.plan_path(s.start, s.goal, o, again).ok());
+      EXPECT_EQ(after, again);
+    }
+  }
+  EXPECT_LT(reversals_after, reversals_before);
+}
+
 // The map broad phase (block mask, built after enough queries) and the octree descent from the
 // deepest enclosing node answer exactly like a fresh world that descends from the root.
 TEST(CollisionBroadPhase, SameAnswersOnceTheBlockMaskIsBuilt) {
