@@ -87,9 +87,10 @@ double straightening_cost(const Path& path, const Limits& limits) {
 namespace {
 
 // A joint-wise change must shorten the estimated execution (straightening_cost) by at least this
-// much: changes that only tidy joints that never limit the motion cost certified checks of every
-// edge (about 30 ms per mobile-manipulator plan) and gained about 1 % of executed duration there.
-constexpr double kMinGain = 1e-3;
+// fraction. Changes that only tidy joints that never limit the motion (0: also cost-neutral ones)
+// need certified checks of every edge they touch: on the mobile manipulator +70 % collision checks
+// per plan (about 30 ms) for about 1 % of executed duration; with 1e-4, +3 % checks.
+constexpr double kMinGain = 1e-4;
 constexpr double kFillFractions[] = {1.0, 0.5, 0.25};
 
 // The monotone least-squares fit of x (non-decreasing when `up`, else non-increasing), by pool

@@ -35,12 +35,16 @@ struct JointStraighteningStats {
 /// joint (largest excess travel first), replace its interior coordinates by a straight run from
 /// the start to the goal value (linear in the path's arc length), by holding the start or the goal
 /// value, or by the monotone (isotonic) fit clamped between start and goal; for a continuous joint
-/// the goal value may move by multiples of 2π (the short way round). Then, per joint and interior
-/// vertex where the joint reverses, clamp it to the nearer neighbour's value; then remove vertices
-/// whose neighbours see each other. A change is taken only when it does not increase the total
-/// number of joint reversals nor `straightening_cost`, every changed vertex is `admissible`
-/// (limits, sampling bounds) and every edge it touches passes the certified check (`segments_free`,
-/// the samples of check_segment) — so every edge of the result is certified. Deterministic.
+/// the goal value may move by a multiple of 2π (the short way round). All joints' best choices are
+/// tried at once first (one certification), then joint by joint. Then, per joint and interior
+/// vertex where the joint reverses, fill the excursion up to the level of the nearer neighbouring
+/// turning point (else only its tip, half or a quarter of the way); then remove vertices whose
+/// neighbours see each other. A change is taken only when it does not increase the total number of
+/// joint reversals, lowers `straightening_cost` by at least 0.01 % (vertex removal: does not raise
+/// it), every changed vertex is `admissible` (limits, sampling bounds) and every edge it touches
+/// passes the certified check (`segments_free`, the samples of check_segment) — so every edge of
+/// the result is certified. No joint's travel or reversal count grows. At most two rounds.
+/// Deterministic.
 JointStraighteningStats straighten_joints(collision::CollisionWorld& world, const std::vector<bool>& continuous,
                                           const Limits& limits,
                                           const std::function<bool(std::span<const double>)>& admissible,

@@ -106,7 +106,7 @@ struct PlannerOptions {
   /// (per joint, a straight run from start to goal, holding its start or goal value, or its
   /// monotone fit; then filling single excursions where a joint reverses; then vertex removal),
   /// each change taken only when it adds no joint reversal, shortens the estimated execution by at
-  /// least 0.1 % and every edge it touches passes the certified segment check. No joint's travel
+  /// least 0.01 % and every edge it touches passes the certified segment check. No joint's travel
   /// or reversal count grows. Needs `simplify`. Deterministic.
   bool straighten_joints = true;
   /// Try the straight segment start -> goal first (certified check); when it is free, OMPL is not
