@@ -11,9 +11,11 @@
 //    "bound" = mean of a lower bound on any execution through the same vertices (each DOF stops
 //    where its coordinate sequence reverses; the largest per-DOF sum of time-optimal rest-to-rest
 //    durations over its monotone runs) divided by stop-and-go.
+// Environment: PLAN_NO_JOINTS turns PlannerOptions::straighten_joints off (before/after figures).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <numeric>
 #include <vector>
 
@@ -42,6 +44,7 @@ void BM_Plan(benchmark::State& state) {
     o.seed = seed++;
     o.bounds = s.bounds;
     o.time_budget = 10.0;
+    o.straighten_joints = !std::getenv("PLAN_NO_JOINTS");
     const auto out = p.plan({s.start, {}, {}}, s.goal, o);
     if (!out.ok()) {
       ++failures;
@@ -77,6 +80,7 @@ void BM_VelocityVsStopAndGo(benchmark::State& state) {
     o.seed = seed++;
     o.bounds = s.bounds;
     o.time_budget = 10.0;
+    o.straighten_joints = !std::getenv("PLAN_NO_JOINTS");
     std::vector<std::vector<double>> path;
     if (!p.plan_path(s.start, s.goal, o, path).ok()) continue;
     const auto with = planner::parameterize(*s.world, {s.start, {}, {}}, path, limits);
