@@ -154,7 +154,7 @@ struct Plan {
   double executed_duration = 0.0;  ///< sum of leg durations (s)
   double path_length = 0.0;        ///< Euclidean length of the milestone polyline in q (m, rad)
   double planning_time = 0.0;      ///< OMPL set-up and solve, or the direct-segment check (s, wall clock)
-  /// Path simplification and the certification of every final edge (s).
+  /// Path simplification, the certification of every final edge and the joint-wise straightening (s).
   double simplification_time = 0.0;
   /// Lazy-check fallbacks (PlannerOptions::lazy_factor): 0 none; 1 the lazily simplified path
   /// failed its certification and the OMPL solution was simplified again with certified checks;
