@@ -297,8 +297,8 @@ Parameterization parameterize(collision::CollisionWorld& world, const StartState
   if (options.enabled && options.optimize && n >= 3) {
     const bool time = options.per_leg_synchronization;
     constexpr double kFractions[] = {0.25, 0.5, 0.75, 1.0};
-    constexpr double kWeights[] = {0.0, 0.5, 1.0};
-    constexpr std::size_t kMaxValidations = 3;
+    constexpr double kWeights[] = {0.0, 0.25, 0.5, 0.75, 1.0};
+    constexpr std::size_t kMaxValidations = 6;
     struct Candidate {
       double cost;
       std::size_t direction;
