@@ -11,6 +11,7 @@
 // direction is the same problem mirrored (positions, velocities, accelerations and limits negated).
 
 #include "dof_solver.hpp"
+#include "polynomial.hpp"
 
 #include <algorithm>
 #include <array>
@@ -704,7 +705,12 @@ void add_candidate(const Profile& prefix, const Profile& member, double d, const
 double family_none_u(const Step1Context& c, double u, double a1_sign, Profile* out) {
   const double J = c.l.jerk, a0 = c.s.acceleration;
   const double C = J * (c.s.velocity - c.vf) - 0.5 * a0 * a0;
-  const double a1 = a1_sign * std::sqrt(std::max(0.0, u * u - C));
+  double a1 = a1_sign * std::sqrt(std::max(0.0, u * u - C));
+  // Accelerations out of order by rounding are merged (members on the family's boundaries), so
+  // that the arcs still chain a0 -> a1 -> u -> 0 exactly.
+  const double rounding = 1e-12 * (std::abs(a0) + std::abs(a1) + std::abs(u));
+  if (a1 < a0 && a1 >= a0 - rounding) a1 = a0;
+  if (u > a1 && u <= a1 + rounding) u = a1;
   const double t1 = (a1 - a0) / J, td = (a1 - u) / J, tu = -u / J;
   if (!(t1 >= 0.0 && td >= 0.0 && tu >= 0.0)) return kNaN;
   return arcs_member(c, t1, false, 0.0, td, tu, out);
@@ -790,6 +796,252 @@ void solve_family(const Step1Context& c, double d, const Profile& prefix, Family
   }
 }
 
+// The first +J arc's t1 range, for the safeguarded search. After +J for t1:
+// a1² + 2J v1 = a0² + 2J v0 + 4 a0 J t1 + 2 J² t1² = qa t1² + qb t1 + qc.
+struct FirstArc {
+  double qa, qb, qc, t1_max;
+  explicit FirstArc(const Step1Context& c)
+      : qa(2.0 * c.l.jerk * c.l.jerk),
+        qb(4.0 * c.s.acceleration * c.l.jerk),
+        qc(c.s.acceleration * c.s.acceleration + 2.0 * c.l.jerk * c.s.velocity),
+        t1_max(std::max(0.0, (c.l.amax - c.s.acceleration) / c.l.jerk)) {}
+};
+
+// Where the first arc ends with a1 >= 0, the following -J arc passes a velocity peak
+// v1 + a1²/(2J), which must not exceed vmax. Restricting the domain keeps the grid fine where
+// solutions can be.
+Domain peak_limited(const Step1Context& c) {
+  const FirstArc q(c);
+  const double t_zero = std::clamp(-c.s.acceleration / c.l.jerk, 0.0, q.t1_max);
+  Domain below = Domain::of(0.0, t_zero);
+  Domain above = Domain::of(t_zero, q.t1_max);
+  above.require(-q.qa, -q.qb, 2.0 * c.l.jerk * c.l.vmax - q.qc);
+  for (int k = 0; k < above.count && below.count < 4; ++k) below.parts[below.count++] = above.parts[k];
+  return below;
+}
+
+// NONE in t1: the tail's bottom acceleration u, u² = (a1² + 2J(v1 - vf))/2, within [amin, 0].
+Domain none_domain(const Step1Context& c) {
+  const FirstArc q(c);
+  const double J = c.l.jerk;
+  Domain dom = peak_limited(c);
+  dom.require(q.qa, q.qb, q.qc - 2.0 * J * c.vf);
+  dom.require(-q.qa, -q.qb, 2.0 * c.l.amin * c.l.amin - (q.qc - 2.0 * J * c.vf));
+  return dom;
+}
+
+// ---- Step 1 in closed form: each family's end position is a polynomial in its parameter ----
+
+// Secant steps on the family's own residual g from the polynomial's root x0 within [lo, hi]: the
+// coefficients carry rounding (and, for NONE, a squared equation), the residual does not.
+template <class G>
+double polish_root(G&& g, double x0, double lo, double hi) {
+  double x_best = x0, f_best = g(x0);
+  if (std::isnan(f_best) || f_best == 0.0) return x0;
+  const double width = std::max(hi - lo, 1e-300);
+  double x_prev = x0, f_prev = f_best;
+  double x = std::clamp(x0 + (x0 < 0.5 * (lo + hi) ? 1.0 : -1.0) * 1e-7 * width, lo, hi);
+  for (int it = 0; it < 12; ++it) {
+    const double f = g(x);
+    if (std::isnan(f)) break;
+    if (std::abs(f) < std::abs(f_best)) x_best = x, f_best = f;
+    if (f == 0.0 || f == f_prev) break;
+    const double next = std::clamp(x - f * (x - x_prev) / (f - f_prev), lo, hi);
+    x_prev = x, f_prev = f;
+    if (next == x) break;
+    x = next;
+  }
+  return x_best;
+}
+
+// Builds the member at x, adds it as a candidate when valid; true when added.
+template <class Family>
+bool add_member(const Step1Context& c, double d, const Profile& prefix, Family&& family, double x, const Target& target,
+                const DofLimits& limits, Candidates& found) {
+  Profile m;
+  m.reset(c.s);
+  if (std::isnan(family(x, &m))) return false;
+  const int before = found.count;
+  add_candidate(prefix, m, d, target, limits, found);
+  return found.count > before;
+}
+
+// A state on a profile's last arcs (a recalculation near the end of a motion) carries rounding that
+// can put the exact member just outside the family (a duration of -1e-10): the members on the
+// family's boundaries are candidates when they end next to the target (validation decides).
+template <class Family>
+void add_boundary_members(const Step1Context& c, double d, const Profile& prefix, Family&& family, double lo, double hi,
+                          const Target& target, const DofLimits& limits, Candidates& found) {
+  const double near = 1e-7 * (1.0 + std::abs(c.pf) + std::abs(c.s.position));
+  for (double x : {lo, hi}) {
+    const double f = family(x, nullptr);
+    if (std::abs(f) <= near) add_member(c, d, prefix, family, x, target, limits, found);
+    if (hi == lo) break;
+  }
+}
+
+// The parameters x in [lo, hi] where `raw` (the family's end-position residual continued beyond
+// its validity, a polynomial of `degree` in x) vanishes; the interval is widened by rounding so
+// that roots on the family's boundaries are kept. Into roots[], ascending; returns the count.
+template <class Raw>
+int polynomial_roots(Raw&& raw, int degree, double lo, double hi, double* roots) {
+  if (!(hi >= lo)) return 0;
+  const double mid = 0.5 * (lo + hi), half = 0.5 * (hi - lo);
+  if (half <= 1e-300 * std::max(1.0, std::abs(mid))) {
+    roots[0] = mid;
+    return 1;
+  }
+  Poly p;
+  if (!fit_polynomial([&](double xi) { return raw(mid + half * xi); }, degree, p)) return 0;
+  // To 1e-12 of the interval: the family's residual polishes the rest.
+  const int n = real_roots(p, -1.0 - 1e-9, 1.0 + 1e-9, roots, Poly::kMaxDegree, 1e-12);
+  for (int k = 0; k < n; ++k) roots[k] = std::clamp(mid + half * roots[k], lo, hi);
+  return n;
+}
+
+// Solves one family: polynomial roots of `raw`, polished on `family`, validated and added.
+template <class Raw, class Family>
+void solve_polynomial(const Step1Context& c, double d, const Profile& prefix, Raw&& raw, int degree, double lo,
+                      double hi, Family&& family, const Target& target, const DofLimits& limits, Candidates& found) {
+  double roots[Poly::kMaxDegree];
+  const int n = polynomial_roots(raw, degree, lo, hi, roots);
+  auto g = [&](double x) { return family(x, nullptr); };
+  for (int r = 0; r < n; ++r) add_member(c, d, prefix, family, polish_root(g, roots[r], lo, hi), target, limits, found);
+  add_boundary_members(c, d, prefix, family, lo, hi, target, limits, found);
+}
+
+void step1_polynomial(const Profile& prefix, const State& s, double pf, double vf, const DofLimits& l,
+                      Candidates& found) {
+  const Target target{pf, vf, true};
+  for (double d : {+1.0, -1.0}) {
+    const Step1Context c{mirrored(s, d), d * pf, d * vf, mirrored(l, d)};
+    const double J = c.l.jerk, a0 = c.s.acceleration, v0 = c.s.velocity, vfm = c.vf;
+    const double amax = c.l.amax, amin = c.l.amin;
+    // Positions relative to the start, for the conditioning of the coefficients.
+    const double dp = c.pf - c.s.position;
+    const State start{0.0, v0, a0};
+    const double t1_max = std::max(0.0, (amax - a0) / J);
+    const State at_amax = integrate(start, J, t1_max);
+    // The tail's +J arc from u < 0 to zero loses u²/(2J) of velocity, so its start vf + u²/(2J) <=
+    // vmax bounds u from below, often far inside [amin, 0]; a short interval keeps the fitted
+    // polynomials accurate where the solutions are.
+    const double u_lowest =
+        std::max(amin, -std::sqrt(std::max(0.0, 2.0 * J * (c.l.vmax - vfm))) * (1.0 + 1e-9) - 1e-300);
+    {
+      // NONE in the tail's bottom acceleration u ∈ [amin, 0]: +J to the peak a1 = ±s, s² = u² - C,
+      // -J to u, +J to zero. A² - s²·B² of the end position A + s·B has degree 6 in u.
+      const double C = J * (v0 - vfm) - 0.5 * a0 * a0;
+      auto end_position = [&](double u) {
+        const double q = u * u - C;
+        auto num = [&](double A, double B) { return SqrtNumber{A, B, q}; };
+        const RingState<SqrtNumber> r0{num(0.0, 0.0), num(v0, 0.0), num(a0, 0.0)};
+        const RingState<SqrtNumber> e =
+            integrate_ring(integrate_ring(integrate_ring(r0, J, num(-a0 / J, 1.0 / J)), -J, num(-u / J, 1.0 / J)), J,
+                           num(-u / J, 0.0));
+        return SqrtNumber{e.position.A - dp, e.position.B, q};
+      };
+      double largest_product = 0.0, largest_term = 0.0;
+      auto raw = [&](double u) {
+        const SqrtNumber e = end_position(u);
+        // Both branches' residuals multiplied: better conditioned than A² - q·B² where they are
+        // large (long formal motions far from the solutions).
+        const double sB = std::sqrt(std::abs(e.q)) * e.B;
+        const double product = e.q >= 0.0 ? (e.A + sB) * (e.A - sB) : e.A * e.A + sB * sB;
+        largest_product = std::max(largest_product, std::abs(product));
+        largest_term = std::max(largest_term, e.A * e.A + std::abs(e.q) * e.B * e.B);
+        return product;
+      };
+      // The member without the first arc (t1 = 0, a boundary inside the u range).
+      add_boundary_members(
+          c, d, prefix, [&](double t, Profile* out) { return family_none(c, t, out); }, 0.0, 0.0, target, l, found);
+      double roots[Poly::kMaxDegree];
+      bool continue_none = true;
+      const int n = polynomial_roots(raw, 6, u_lowest, 0.0, roots);
+      // Near the target at rest relative to vf, the other branch is the formal path that undoes its
+      // first arc (t1 < 0): it ends on target for every u and the product carries no information.
+      if (largest_product <= 1e-9 * largest_term) {
+        solve_family(c, d, prefix, family_none, none_domain(c), target, l, found);
+        continue_none = false;
+      }
+      for (int r = 0; r < n && continue_none; ++r) {
+        const double u0 = roots[r];
+        const SqrtNumber e = end_position(u0);
+        const double s0 = std::sqrt(std::max(0.0, e.q));
+        for (double sign : {1.0, -1.0}) {
+          // Only the branch on which A + s·B vanishes (both when s is about zero).
+          if (s0 != 0.0 && std::abs(e.A + sign * s0 * e.B) > std::abs(e.A - sign * s0 * e.B)) continue;
+          if (s0 == 0.0 && sign < 0.0) continue;
+          auto family = [&](double u, Profile* out) { return family_none_u(c, u, sign, out); };
+          if (std::isnan(family(u0, nullptr))) continue;
+          const double u = polish_root([&](double x) { return family(x, nullptr); }, u0, u_lowest, 0.0);
+          const double f_u = std::abs(family(u, nullptr));
+          // Next to a1 = 0 the residual is not smooth in u: unless u resolved the end to rounding,
+          // polish in t1 as well and keep the more accurate member first.
+          const double t1_0 = non_negative((sign * s0 - a0) / J, (s0 + std::abs(a0)) / J);
+          auto in_t1 = [&](double t, Profile* out) { return family_none(c, t, out); };
+          double t = kNaN, f_t = kNaN;
+          if (!(f_u <= 1e-14 * (1.0 + std::abs(c.pf) + std::abs(c.s.position))) && t1_0 >= 0.0) {
+            t = polish_root([&](double x) { return in_t1(x, nullptr); }, t1_0, 0.0, t1_max);
+            f_t = std::abs(in_t1(t, nullptr));
+          }
+          if (f_t < f_u) {
+            if (!add_member(c, d, prefix, in_t1, t, target, l, found))
+              add_member(c, d, prefix, family, u, target, l, found);
+          } else if (!add_member(c, d, prefix, family, u, target, l, found) && std::isfinite(t)) {
+            add_member(c, d, prefix, in_t1, t, target, l, found);
+          }
+        }
+      }
+    }
+    {
+      // ACC1 in t1: +J t1, -J to amin, plateau (quadratic in t1), +J to zero: degree 4.
+      auto raw = [&](double t1) {
+        const State s1 = integrate(start, J, t1);
+        const double a1 = s1.acceleration;
+        const double t6 = (vfm - s1.velocity - (a1 * a1 - 2.0 * amin * amin) / (2.0 * J)) / amin;
+        State s3 = integrate(s1, -J, (a1 - amin) / J);
+        s3.acceleration = amin;
+        return integrate(integrate(s3, 0.0, t6), J, -amin / J).position - dp;
+      };
+      // Over the first arcs whose velocity peak stays within the limit (hull of those t1).
+      const Domain dom = peak_limited(c);
+      if (dom.count > 0)
+        solve_polynomial(
+            c, d, prefix, raw, 4, dom.parts[0].begin, dom.parts[dom.count - 1].end,
+            [&](double t, Profile* out) { return family_acc1(c, t, out); }, target, l, found);
+    }
+    const double a_top = at_amax.acceleration;
+    if (a_top > 0.0) {
+      // ACC0 in u ∈ [amin, 0]: the plateau at a_top ends at v2 = vf + (2u² - a²)/(2J), then -J to u
+      // and +J to zero: degree 4.
+      auto raw_acc0 = [&](double u) {
+        const double v2 = vfm + (2.0 * u * u - a_top * a_top) / (2.0 * J);
+        const double t2 = (v2 - at_amax.velocity) / a_top;
+        const State s2{at_amax.position + t2 * (at_amax.velocity + 0.5 * a_top * t2), v2, a_top};
+        return integrate(integrate(s2, -J, (a_top - u) / J), J, -u / J).position - dp;
+      };
+      solve_polynomial(
+          c, d, prefix, raw_acc0, 4, u_lowest, 0.0, [&](double u, Profile* out) { return family_acc0_u(c, u, out); },
+          target, l, found);
+      // ACC0_ACC1 in the plateau t2 (up to the velocity peak's limit): quadratic.
+      auto raw_acc0_acc1 = [&](double t2) {
+        const State s2 = integrate(at_amax, 0.0, t2);
+        const double t6 = (vfm - s2.velocity - (amax * amax - 2.0 * amin * amin) / (2.0 * J)) / amin;
+        State s3 = integrate(s2, -J, (amax - amin) / J);
+        s3.acceleration = amin;
+        return integrate(integrate(s3, 0.0, t6), J, -amin / J).position - dp;
+      };
+      const double t2_max = std::max(0.0, (c.l.vmax - amax * amax / (2.0 * J) - at_amax.velocity) / amax);
+      solve_polynomial(
+          c, d, prefix, raw_acc0_acc1, 2, 0.0, t2_max,
+          [&](double t, Profile* out) { return family_acc0_acc1(c, t, out); }, target, l, found);
+    }
+    Profile m;
+    m.reset(c.s);
+    if (family_vel(c, m)) add_candidate(prefix, m, d, target, l, found);
+  }
+}
+
 void step1_candidates(const Profile& prefix, const State& s, double pf, double vf, const DofLimits& l,
                       Candidates& found) {
   const Target target{pf, vf, true};
@@ -800,32 +1052,13 @@ void step1_candidates(const Profile& prefix, const State& s, double pf, double v
     // Upper bound of the amax plateau: beyond it the velocity peak would exceed vmax.
     const State at_amax = integrate(c.s, J, t1_max);
     const double t2_max = std::max(0.0, (c.l.vmax - c.l.amax * c.l.amax / (2.0 * J) - at_amax.velocity) / c.l.amax);
-    const double a0 = c.s.acceleration, v0 = c.s.velocity, vf_m = c.vf;
-    const double amax = c.l.amax, amin = c.l.amin;
-    // After +J for t1: a1² + 2J v1 = a0² + 2J v0 + 4 a0 J t1 + 2 J² t1².
-    const double qa = 2.0 * J * J, qb = 4.0 * a0 * J, qc = a0 * a0 + 2.0 * J * v0;
-    // Where the first arc ends with a1 >= 0, the following -J arc passes a velocity peak
-    // v1 + a1²/(2J), which must not exceed vmax. Restricting the domain keeps the grid fine where
-    // solutions can be.
-    auto peak_limited = [&]() {
-      const double t_zero = std::clamp(-a0 / J, 0.0, t1_max);
-      Domain below = Domain::of(0.0, t_zero);
-      Domain above = Domain::of(t_zero, t1_max);
-      above.require(-qa, -qb, 2.0 * J * c.l.vmax - qc);
-      for (int k = 0; k < above.count && below.count < 4; ++k) below.parts[below.count++] = above.parts[k];
-      return below;
-    };
-    {
-      // NONE: the tail's bottom acceleration u, u² = (a1² + 2J(v1 - vf))/2, within [amin, 0].
-      Domain dom = peak_limited();
-      dom.require(qa, qb, qc - 2.0 * J * vf_m);
-      dom.require(-qa, -qb, 2.0 * amin * amin - (qc - 2.0 * J * vf_m));
-      solve_family(c, d, prefix, family_none, dom, target, l, found);
-    }
+    const double vf_m = c.vf, amax = c.l.amax, amin = c.l.amin;
+    solve_family(c, d, prefix, family_none, none_domain(c), target, l, found);
     {
       // ACC1: the plateau at amin must have non-negative duration: v1 + a1²/(2J) >= vf + amin²/J.
-      Domain dom = peak_limited();
-      dom.require(qa, qb, qc - 2.0 * J * vf_m - 2.0 * amin * amin);
+      const FirstArc q(c);
+      Domain dom = peak_limited(c);
+      dom.require(q.qa, q.qb, q.qc - 2.0 * J * vf_m - 2.0 * amin * amin);
       solve_family(c, d, prefix, family_acc1, dom, target, l, found);
     }
     {
@@ -1104,7 +1337,9 @@ bool time_optimal_position(const State& start, double pf, double vf, const DofLi
   prefix.reset(start);
   const State s = brake(start, l, prefix, true);
   Candidates found;
-  step1_candidates(prefix, s, pf, vf, l, found);
+  step1_polynomial(prefix, s, pf, vf, l, found);
+  // The safeguarded search (seed appendix A) when the closed forms found nothing.
+  if (found.count == 0) step1_candidates(prefix, s, pf, vf, l, found);
   if (found.count == 0) return false;
   double durations[Candidates::kMax];
   const int n = distinct_durations(found, durations);

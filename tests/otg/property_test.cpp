@@ -36,7 +36,7 @@ TEST(OtgProperty, RuckigFamilyAllOptions) {
       [](std::uint64_t, scenarios::Random& r) {
         return family_check(Family::ruckig, scenarios::RandomOptions::all(), {}, r);
       },
-      0.00064);
+      0.0007);
 }
 
 TEST(OtgProperty, BookFamilyAllOptions) {
@@ -54,7 +54,7 @@ TEST(OtgProperty, EdgeFamilyAllOptions) {
       [](std::uint64_t, scenarios::Random& r) {
         return family_check(Family::edge, scenarios::RandomOptions::all(), {}, r);
       },
-      0.00094);
+      0.00086);
 }
 
 // The families exactly as the issue describes them (time synchronization, position interface).

@@ -1,0 +1,289 @@
+#pragma once
+// Internal: real polynomials of low degree and their real roots on an interval.
+//
+// Why: the end position of every Step 1 family member is a polynomial in the family's parameter
+// (or, for the family without acceleration plateaus, one after eliminating a square root), so its
+// roots are found from a handful of coefficients instead of by sampling the residual on a grid
+// (seed appendix A's safeguarded search, kept as the fallback). The coefficients come from the
+// residual's values at Chebyshev nodes; the roots from the derivatives' roots (monotone pieces).
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+namespace reflexplan::otg::detail {
+
+/// The polynomial sum over k of c[k]·x^k, degree at most kMaxDegree.
+struct Poly {
+  static constexpr int kMaxDegree = 8;
+  std::array<double, kMaxDegree + 1> c{};
+  int degree = 0;  // no coefficient beyond this index is nonzero
+
+  static Poly constant(double c0) {
+    Poly p;
+    p.c[0] = c0;
+    return p;
+  }
+  static Poly linear(double c0, double c1) {
+    Poly p;
+    p.c[0] = c0;
+    p.c[1] = c1;
+    p.degree = 1;
+    return p;
+  }
+  double operator()(double x) const {
+    double r = c[degree];
+    for (int k = degree - 1; k >= 0; --k) r = r * x + c[k];
+    return r;
+  }
+  /// p(x) and p'(x) in one pass (two independent chains).
+  void evaluate(double x, double& value, double& slope) const {
+    double v = c[degree], d = 0.0;
+    for (int k = degree - 1; k >= 0; --k) {
+      d = d * x + v;
+      v = v * x + c[k];
+    }
+    value = v;
+    slope = d;
+  }
+  Poly derivative() const {
+    Poly d;
+    d.degree = std::max(0, degree - 1);
+    for (int k = 1; k <= degree; ++k) d.c[k - 1] = k * c[k];
+    return d;
+  }
+  /// The largest magnitude of a term c[k]·x^k over |x| <= r: the scale that rounding refers to.
+  double scale(double r) const {
+    double s = 0.0, rk = 1.0;
+    for (int k = 0; k <= degree; ++k, rk *= r) s = std::max(s, std::abs(c[k]) * rk);
+    return s;
+  }
+};
+
+/// Numbers A + s·B with s = sqrt(q) kept symbolic (s² = q): the family without acceleration
+/// plateaus, written in its tail's bottom acceleration, has its peak acceleration ±s. Integrating
+/// in this ring gives both branches' end positions A ± s·B at once, and A² - q·B² (zero on
+/// either branch) is a polynomial in the parameter.
+struct SqrtNumber {
+  double A = 0.0, B = 0.0, q = 0.0;
+};
+inline SqrtNumber operator+(SqrtNumber a, const SqrtNumber& b) {
+  a.A += b.A;
+  a.B += b.B;
+  return a;
+}
+inline SqrtNumber operator*(double k, SqrtNumber a) {
+  a.A *= k;
+  a.B *= k;
+  return a;
+}
+inline SqrtNumber operator*(const SqrtNumber& a, const SqrtNumber& b) {
+  return {a.A * b.A + a.q * a.B * b.B, a.A * b.B + a.B * b.A, a.q};
+}
+
+/// A state whose position, velocity and acceleration are ring elements.
+template <class R>
+struct RingState {
+  R position, velocity, acceleration;
+};
+
+/// Constant jerk j for the duration t (a ring element): the state at its end.
+template <class R>
+RingState<R> integrate_ring(const RingState<R>& s, double j, const R& t) {
+  const R t2 = t * t;
+  const R t3 = t2 * t;
+  return {s.position + s.velocity * t + 0.5 * (s.acceleration * t2) + (j / 6.0) * t3,
+          s.velocity + s.acceleration * t + (0.5 * j) * t2, s.acceleration + j * t};
+}
+
+namespace poly_detail {
+
+constexpr int kMaxNodes = Poly::kMaxDegree + 1;
+
+// cos(j·θ_k) with θ_k = π(2k + 1)/(2n): T_j at the Chebyshev node k of n (T_1 gives the nodes).
+inline double chebyshev_t(int n, int j, int k) {
+  static const auto table = [] {
+    std::array<std::array<std::array<double, kMaxNodes>, kMaxNodes>, kMaxNodes + 1> t{};
+    for (int m = 1; m <= kMaxNodes; ++m)
+      for (int jj = 0; jj < m; ++jj)
+        for (int kk = 0; kk < m; ++kk) t[m][jj][kk] = std::cos(jj * 3.14159265358979323846 * (2 * kk + 1) / (2 * m));
+    return t;
+  }();
+  return table[n][j][k];
+}
+
+}  // namespace poly_detail
+
+/// The Chebyshev node k of n on [-1, 1], cos(π(2k + 1)/(2n)), for n <= kMaxDegree + 1.
+inline double chebyshev_node(int k, int n) {
+  return poly_detail::chebyshev_t(n, 1, k);
+}
+
+/// False when the polynomial through the values f[k] at the n Chebyshev nodes has no root in
+/// [-1, 1] provably: in the Chebyshev basis (|T_j| <= 1 there) its constant coefficient outweighs
+/// all others. A cheap exclusion before any root is searched.
+inline bool may_have_root(const double* f, int n) {
+  double c0 = 0.0, rest = 0.0;
+  for (int k = 0; k < n; ++k) c0 += f[k];
+  c0 /= n;
+  for (int j = 1; j < n; ++j) {
+    double cj = 0.0;
+    for (int k = 0; k < n; ++k) cj += f[k] * poly_detail::chebyshev_t(n, j, k);
+    rest += std::abs(cj);
+  }
+  return std::abs(c0) <= 2.0 * rest / n * (1.0 + 1e-9);
+}
+
+/// The polynomial of degree n - 1 through (xi[k], f[k]), k < n (distinct nodes): Newton's divided
+/// differences, expanded to coefficients.
+inline Poly interpolate(const double* xi, const double* f, int n) {
+  double d[Poly::kMaxDegree + 1];
+  for (int k = 0; k < n; ++k) d[k] = f[k];
+  for (int level = 1; level < n; ++level)
+    for (int k = n - 1; k >= level; --k) d[k] = (d[k] - d[k - 1]) / (xi[k] - xi[k - level]);
+  Poly p = Poly::constant(d[n - 1]);
+  for (int k = n - 2; k >= 0; --k) {
+    // p = p·(x - xi[k]) + d[k]
+    p.degree += 1;
+    for (int i = p.degree; i >= 1; --i) p.c[i] = p.c[i - 1] - xi[k] * p.c[i];
+    p.c[0] = d[k] - xi[k] * p.c[0];
+  }
+  return p;
+}
+
+/// The polynomial of degree `degree` that f (a function of ξ ∈ [-1, 1], polynomial of at most that
+/// degree) is, from its values at the Chebyshev nodes, into p; false (p unset) when it provably
+/// has no root in [-1, 1]. Callers map their interval onto ξ, which keeps the coefficients well
+/// conditioned.
+template <class F>
+bool fit_polynomial(F&& f, int degree, Poly& p) {
+  double xi[Poly::kMaxDegree + 1], fx[Poly::kMaxDegree + 1];
+  const int n = degree + 1;
+  for (int k = 0; k < n; ++k) {
+    xi[k] = chebyshev_node(k, n);
+    fx[k] = f(xi[k]);
+  }
+  if (!may_have_root(fx, n)) return false;
+  p = interpolate(xi, fx, n);
+  return true;
+}
+
+namespace poly_detail {
+
+// Ascending order of a few values (insertion sort: no library call for at most nine).
+inline void sort_small(double* x, int n) {
+  for (int i = 1; i < n; ++i)
+    for (int j = i; j > 0 && x[j] < x[j - 1]; --j) std::swap(x[j], x[j - 1]);
+}
+
+// Drops leading coefficients whose terms are below rounding of the polynomial's scale on |x| <= r.
+inline Poly trimmed(Poly p, double r) {
+  const double s = p.scale(r);
+  double rk = 1.0;
+  for (int k = 0; k < p.degree; ++k) rk *= r;
+  while (p.degree > 0 && std::abs(p.c[p.degree]) * rk <= 1e-15 * s) {
+    p.c[p.degree--] = 0.0;
+    rk /= r;
+  }
+  return p;
+}
+
+// The root in [a, b] of p, monotone there with p(a) = fa, p(b) = fb of opposite signs: Newton
+// steps from the secant point, kept inside the shrinking bracket (bisection when one leaves it).
+inline double monotone_root(const Poly& p, double a, double b, double fa, double fb, double tol) {
+  double x = a - fa * (b - a) / (fb - fa);
+  if (!(x > a && x < b)) x = 0.5 * (a + b);
+  for (int it = 0; it < 100; ++it) {
+    double fx, d;
+    p.evaluate(x, fx, d);
+    if (fx == 0.0) return x;
+    if ((fx > 0) == (fa > 0)) {
+      a = x;
+      fa = fx;
+    } else {
+      b = x;
+    }
+    double next = d != 0.0 ? x - fx / d : 0.5 * (a + b);
+    if (!(next > a && next < b)) next = 0.5 * (a + b);
+    if (std::abs(next - x) <= tol || b - a <= tol) return next;
+    x = next;
+  }
+  return x;
+}
+
+// tol: the absolute accuracy wanted for the roots (critical points need less: they only separate
+// the monotone pieces).
+inline int roots_in(const Poly& q, double lo, double hi, double r, double* out, int max_roots, double tol) {
+  const Poly p = trimmed(q, r);
+  int n = 0;
+  {
+    // No root where the constant term outweighs all others on |x| <= r.
+    double rest = 0.0, rk = 1.0;
+    for (int k = 1; k <= p.degree; ++k) rest += std::abs(p.c[k]) * (rk *= r);
+    if (std::abs(p.c[0]) > rest * (1.0 + 1e-12)) return 0;
+  }
+  auto add = [&](double x) {
+    if (n < max_roots && x >= lo && x <= hi) out[n++] = x;
+  };
+  if (p.degree == 0) return 0;
+  if (p.degree == 1) {
+    add(-p.c[0] / p.c[1]);
+    return n;
+  }
+  if (p.degree == 2) {
+    const double A = p.c[2], B = p.c[1], C = p.c[0];
+    const double disc = B * B - 4.0 * A * C;
+    // A touching root whose discriminant came out slightly negative from rounding is kept.
+    if (disc < 0.0) {
+      if (-disc <= 1e-12 * B * B + 1e-300) add(-B / (2.0 * A));
+      return n;
+    }
+    const double qq = -0.5 * (B + std::copysign(std::sqrt(disc), B));
+    double x1 = qq / A, x2 = qq != 0.0 ? C / qq : x1;
+    if (x1 > x2) std::swap(x1, x2);
+    add(x1);
+    if (x2 != x1) add(x2);
+    return n;
+  }
+  // Between consecutive critical points p is monotone: one root at most, where the sign changes.
+  const Poly dp = p.derivative();
+  double crit[Poly::kMaxDegree + 2];
+  const int nc = roots_in(dp, lo, hi, r, crit, Poly::kMaxDegree, std::max(tol, 1e-6 * r));
+  sort_small(crit, nc);
+  double pts[Poly::kMaxDegree + 3];
+  int np = 0;
+  pts[np++] = lo;
+  for (int k = 0; k < nc; ++k)
+    if (crit[k] > pts[np - 1] && crit[k] < hi) pts[np++] = crit[k];
+  pts[np++] = hi;
+  const double touch = 1e-10 * p.scale(r);
+  double f_prev = p(pts[0]);
+  if (f_prev == 0.0) add(pts[0]);
+  for (int k = 0; k + 1 < np; ++k) {
+    const double f_next = p(pts[k + 1]);
+    if (f_next == 0.0) {
+      add(pts[k + 1]);
+    } else if (f_prev != 0.0 && (f_prev > 0) != (f_next > 0)) {
+      add(monotone_root(p, pts[k], pts[k + 1], f_prev, f_next, tol));
+    } else if (k + 1 < np - 1 && std::abs(f_next) <= touch) {
+      add(pts[k + 1]);  // a critical point touching zero: a double root (validation decides)
+    }
+    f_prev = f_next;
+  }
+  return n;
+}
+
+}  // namespace poly_detail
+
+/// The real roots of p in [lo, hi] to within `tol` (absolute), ascending (double roots once, up to
+/// rounding): into roots[], at most max_roots; returns their count.
+inline int real_roots(const Poly& p, double lo, double hi, double* roots, int max_roots, double tol) {
+  if (!(hi >= lo) || !std::isfinite(lo) || !std::isfinite(hi)) return 0;
+  const double r = std::max({std::abs(lo), std::abs(hi), 1e-300});
+  const int n = poly_detail::roots_in(p, lo, hi, r, roots, max_roots, tol);
+  poly_detail::sort_small(roots, n);
+  return n;
+}
+
+}  // namespace reflexplan::otg::detail
