@@ -1488,6 +1488,28 @@ bool fixed_time_position(const State& start, double pf, double vf, const DofLimi
     return false;
   };
 
+  {
+    // Most synchronized DOFs cruise at about their average velocity: secant steps on the cruise
+    // family from there usually end on a valid member before any search.
+    const Step2Context c{s, pf, vf, Tm, l};
+    auto residual = [&](double vc) { return family_cruise(c, vc, nullptr); };
+    double x0 = std::clamp((pf - s.position) / std::max(Tm, 1e-300), l.vmin, l.vmax);
+    double f0 = residual(x0);
+    double x1 = std::clamp(x0 + 1e-3 * (l.vmax - l.vmin) * (x0 > 0.5 * (l.vmin + l.vmax) ? -1.0 : 1.0), l.vmin, l.vmax);
+    double f1 = residual(x1);
+    for (int it = 0; it < 12 && std::isfinite(f0) && std::isfinite(f1) && f1 != f0 && f1 != 0.0; ++it) {
+      const double x2 = std::clamp(x1 - f1 * (x1 - x0) / (f1 - f0), l.vmin, l.vmax);
+      if (x2 == x1) break;
+      x0 = x1, f0 = f1, x1 = x2, f1 = residual(x1);
+    }
+    // Taken only when it hits the target to well within the accuracy; the searches below
+    // resolve the rest (long cruises, several members).
+    if (std::abs(f1) <= 1e-10 * std::max(1.0, std::abs(pf))) {
+      Profile m;
+      m.reset(c.s);
+      if (!std::isnan(family_cruise(c, x1, &m)) && consider(m, 1.0)) return true;
+    }
+  }
   for (double d : {+1.0, -1.0}) {
     const Step2Context c{mirrored(s, d), d * pf, d * vf, Tm, mirrored(l, d)};
     double roots[kMaxRoots];
