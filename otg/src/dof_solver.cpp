@@ -840,7 +840,7 @@ double polish_root(G&& g, double x0, double lo, double hi) {
   if (std::isnan(f_best) || f_best == 0.0) return x0;
   const double width = std::max(hi - lo, 1e-300);
   double x_prev = x0, f_prev = f_best;
-  double x = std::clamp(x0 + (x0 < 0.5 * (lo + hi) ? 1.0 : -1.0) * 1e-7 * width, lo, hi);
+  double x = std::clamp(x0 + (x0 < 0.5 * (lo + hi) ? 1.0 : -1.0) * 1e-9 * width, lo, hi);
   for (int it = 0; it < 12; ++it) {
     const double f = g(x);
     if (std::isnan(f)) break;

@@ -36,7 +36,7 @@ TEST(OtgProperty, RuckigFamilyAllOptions) {
       [](std::uint64_t, scenarios::Random& r) {
         return family_check(Family::ruckig, scenarios::RandomOptions::all(), {}, r);
       },
-      0.0007);
+      0.00066);
 }
 
 TEST(OtgProperty, BookFamilyAllOptions) {
@@ -45,7 +45,7 @@ TEST(OtgProperty, BookFamilyAllOptions) {
       [](std::uint64_t, scenarios::Random& r) {
         return family_check(Family::book, scenarios::RandomOptions::all(), {}, r);
       },
-      0.00014);
+      0.00013);
 }
 
 TEST(OtgProperty, EdgeFamilyAllOptions) {
@@ -54,7 +54,7 @@ TEST(OtgProperty, EdgeFamilyAllOptions) {
       [](std::uint64_t, scenarios::Random& r) {
         return family_check(Family::edge, scenarios::RandomOptions::all(), {}, r);
       },
-      0.00086);
+      0.00083);
 }
 
 // The families exactly as the issue describes them (time synchronization, position interface).
@@ -65,7 +65,7 @@ TEST(OtgProperty, FamiliesPlain) {
         const Family f = i % 3 == 0 ? Family::ruckig : i % 3 == 1 ? Family::book : Family::edge;
         return family_check(f, {}, {}, r);
       },
-      0.00042);
+      0.00041);
 }
 
 // Memorylessness: a fresh calculation from any state on the trajectory reproduces its rest.

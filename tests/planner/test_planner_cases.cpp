@@ -397,7 +397,9 @@ TEST(Planner, JointStraighteningKeepsEdgesCertifiedAndAddsNoReversalOrTravel) {
             EXPECT_GE(after[k][j], s.bounds[j].lower);
             EXPECT_LE(after[k][j], s.bounds[j].upper);
           }
-        if (k > 0) EXPECT_TRUE(s.world->check_segment(after[k - 1], after[k]).collision_free) << "edge " << k;
+        if (k > 0) {
+          EXPECT_TRUE(s.world->check_segment(after[k - 1], after[k]).collision_free) << "edge " << k;
+        }
       }
       ASSERT_TRUE(p.plan_path(s.start, s.goal, o, again).ok());
       EXPECT_EQ(after, again);
