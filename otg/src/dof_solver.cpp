@@ -550,12 +550,7 @@ struct Candidates {
   Profile best;
   std::array<double, kMax> durations;
   int count = 0;
-
-  void add(const Profile& p) {
-    const double d = p.duration();
-    if (count == 0 || d < best.duration()) best = p;
-    if (count < kMax) durations[count++] = d;
-  }
+  Profile scratch;  // the member being built (reused: a Profile is large to clear)
 };
 
 // Builds the main profile (after the brake) for one family member into `out` (mirrored coords,
@@ -687,15 +682,19 @@ bool family_vel(const Step1Context& c, Profile& out) {
 
 // Turns a family member built in mirrored coordinates into a candidate: the brake prefix followed by
 // the member in original coordinates; kept when the part after the brake is valid.
+// The member is validated where it was built (mirroring negates, which is exact), and the profile in
+// original coordinates is assembled only when it is the fastest so far.
 void add_candidate(const Profile& prefix, const Profile& member, double d, const Target& target,
                    const DofLimits& limits, Candidates& found) {
-  Profile main;
-  main.reset(prefix.end());
-  append_mirrored(main, member, d);
-  if (!valid_profile(main, target, limits)) return;
-  Profile p = prefix;
-  append_mirrored(p, main, 1.0);
-  found.add(p);
+  if (!valid_profile(member, {d * target.position, d * target.velocity, target.check_position}, mirrored(limits, d)))
+    return;
+  double duration = prefix.duration();  // summed in the order Profile::duration() sums
+  for (std::size_t k = 0; k < member.count; ++k) duration += member.segments[k].duration;
+  if (found.count == 0 || duration < found.best.duration()) {
+    found.best = prefix;
+    append_mirrored(found.best, member, d);
+  }
+  if (found.count < Candidates::kMax) found.durations[found.count++] = duration;
 }
 
 // Family NONE parametrized by the tail's bottom acceleration u instead of t1. Near the single-arc
@@ -858,7 +857,7 @@ double polish_root(G&& g, double x0, double lo, double hi) {
 template <class Family>
 bool add_member(const Step1Context& c, double d, const Profile& prefix, Family&& family, double x, const Target& target,
                 const DofLimits& limits, Candidates& found) {
-  Profile m;
+  Profile& m = found.scratch;
   m.reset(c.s);
   if (std::isnan(family(x, &m))) return false;
   const int before = found.count;
@@ -1036,7 +1035,7 @@ void step1_polynomial(const Profile& prefix, const State& s, double pf, double v
           c, d, prefix, raw_acc0_acc1, 2, 0.0, t2_max,
           [&](double t, Profile* out) { return family_acc0_acc1(c, t, out); }, target, l, found);
     }
-    Profile m;
+    Profile& m = found.scratch;
     m.reset(c.s);
     if (family_vel(c, m)) add_candidate(prefix, m, d, target, l, found);
   }
