@@ -1329,14 +1329,16 @@ Profile blend(const Profile& a, const Profile& b, double lambda) {
 
 // =============================================================================================
 
+namespace {
+
 bool time_optimal_position(const State& start, double pf, double vf, const DofLimits& l, Profile& profile,
-                           BlockedIntervals& blocked) {
+                           BlockedIntervals& blocked, bool closed_forms) {
   blocked = {};
   Profile prefix;
   prefix.reset(start);
   const State s = brake(start, l, prefix, true);
   Candidates found;
-  step1_polynomial(prefix, s, pf, vf, l, found);
+  if (closed_forms) step1_polynomial(prefix, s, pf, vf, l, found);
   // The safeguarded search (seed appendix A) when the closed forms found nothing.
   if (found.count == 0) step1_candidates(prefix, s, pf, vf, l, found);
   if (found.count == 0) return false;
@@ -1350,6 +1352,18 @@ bool time_optimal_position(const State& start, double pf, double vf, const DofLi
     blocked.intervals[blocked.count++] = {durations[k], durations[k + 1]};
   }
   return true;
+}
+
+}  // namespace
+
+bool time_optimal_position(const State& start, double pf, double vf, const DofLimits& l, Profile& profile,
+                           BlockedIntervals& blocked) {
+  return time_optimal_position(start, pf, vf, l, profile, blocked, true);
+}
+
+bool time_optimal_position_by_search(const State& start, double pf, double vf, const DofLimits& l, Profile& profile,
+                                     BlockedIntervals& blocked) {
+  return time_optimal_position(start, pf, vf, l, profile, blocked, false);
 }
 
 namespace {

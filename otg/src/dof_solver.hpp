@@ -17,6 +17,11 @@ struct DofLimits {
 bool time_optimal_position(const State& start, double pf, double vf, const DofLimits& limits, Profile& profile,
                            BlockedIntervals& blocked);
 
+/// Step 1 as above by the safeguarded grid search alone (seed appendix A), without the closed forms:
+/// the independent reference the closed forms are tested against (slower; not used by calculate).
+bool time_optimal_position_by_search(const State& start, double pf, double vf, const DofLimits& limits,
+                                     Profile& profile, BlockedIntervals& blocked);
+
 /// Step 2, position interface: a profile reaching (pf, vf, 0) at exactly `duration` within the limits.
 bool fixed_time_position(const State& start, double pf, double vf, const DofLimits& limits, double duration,
                          Profile& profile);

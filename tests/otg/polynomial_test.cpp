@@ -2,14 +2,19 @@
 // including double roots; fitting at Chebyshev nodes; the root exclusion; the ring with sqrt(q).
 #include "polynomial.hpp"
 
+#include "dof_solver.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <random>
+#include <sstream>
 #include <vector>
 
 #include "reflexplan/otg/profile.hpp"
+#include "reflexplan/scenarios/otg_random.hpp"
 #include "support/seed.hpp"
 
 namespace {
@@ -128,6 +133,56 @@ TEST(OtgPolynomial, SqrtRingGivesBothBranches) {
       EXPECT_NEAR(e.acceleration.A + sign * s * e.acceleration.B, x.acceleration, 1e-12) << "trial " << trial;
     }
   }
+}
+
+// The closed forms against the safeguarded search alone (an independent method) on fresh draws of
+// the three families, per DOF: never a longer minimum, and the same blocked intervals except
+// where the search misses a pair of solutions (it samples on a grid; the closed forms found, e.g., a
+// blocked [1.965, 2.572] s that makes the search's calculate fail there with error_synchronization).
+TEST(OtgClosedForms, AgreeWithTheSafeguardedSearch) {
+  REFLEXPLAN_SEEDED(12);
+  using reflexplan::scenarios::Family;
+  int compared = 0, blocked_seen = 0, differing = 0;
+  for (int i = 0; i < 6000; ++i) {
+    reflexplan::scenarios::Random r(reflexplan::scenarios::problem_seed(seed, static_cast<std::uint64_t>(i)));
+    const Family family = i % 3 == 0 ? Family::ruckig : i % 3 == 1 ? Family::book : Family::edge;
+    reflexplan::scenarios::RandomOptions options;
+    options.p_out_of_limits = 0.2;  // Variant B starts too
+    const Input in = reflexplan::scenarios::random_problem(family, r, options);
+    for (std::size_t k = 0; k < in.dofs(); ++k) {
+      const State s{in.current_position[k], in.current_velocity[k], in.current_acceleration[k]};
+      const DofLimits l{in.max_velocity[k], in.min_velocity_of(k), in.max_acceleration[k], in.min_acceleration_of(k),
+                        in.max_jerk[k]};
+      Profile fast, reference;
+      BlockedIntervals b_fast, b_reference;
+      const bool ok_fast = time_optimal_position(s, in.target_position[k], in.target_velocity[k], l, fast, b_fast);
+      const bool ok_reference =
+          time_optimal_position_by_search(s, in.target_position[k], in.target_velocity[k], l, reference, b_reference);
+      std::ostringstream what;
+      what.precision(17);
+      what << "problem " << i << " DOF " << k << ": p " << s.position << " v " << s.velocity << " a " << s.acceleration
+           << " -> p " << in.target_position[k] << " v " << in.target_velocity[k] << "; limits v [" << l.vmin << ", "
+           << l.vmax << "] a [" << l.amin << ", " << l.amax << "] j " << l.jerk;
+      ASSERT_TRUE(ok_fast) << what.str();
+      if (!ok_reference) continue;
+      ++compared;
+      const double t = reference.duration();
+      EXPECT_LE(fast.duration(), t + 1e-9 * std::max(1.0, t)) << what.str();
+      bool same = b_fast.count == b_reference.count && std::abs(fast.duration() - t) <= 1e-9 * std::max(1.0, t);
+      for (std::size_t m = 0; same && m < b_fast.count; ++m) {
+        const Interval x = b_fast.intervals[m], y = b_reference.intervals[m];
+        same = std::abs(x.begin - y.begin) <= 1e-7 * std::max(1.0, y.begin) &&
+               std::abs(x.end - y.end) <= 1e-7 * std::max(1.0, y.end);
+      }
+      differing += !same;
+      blocked_seen += b_fast.count > 0;
+    }
+  }
+  EXPECT_GT(compared, 10000);
+  EXPECT_GT(blocked_seen, 100);  // the comparison covers blocked intervals, not only minima
+  EXPECT_LE(differing, compared / 1000) << differing << " of " << compared << " DOFs differ";
+  std::printf("closed forms vs search: %d of %d DOFs differ, %d with blocked intervals\n", differing, compared,
+              blocked_seen);
 }
 
 }  // namespace
