@@ -101,71 +101,55 @@ namespace poly_detail {
 
 constexpr int kMaxNodes = Poly::kMaxDegree + 1;
 
-// cos(j·θ_k) with θ_k = π(2k + 1)/(2n): T_j at the Chebyshev node k of n (T_1 gives the nodes).
-inline double chebyshev_t(int n, int j, int k) {
-  static const auto table = [] {
-    std::array<std::array<std::array<double, kMaxNodes>, kMaxNodes>, kMaxNodes + 1> t{};
+// For n nodes: T[n][j][k] = T_j(ξ_k) = cos(j·θ_k) with θ_k = π(2k + 1)/(2n) (T[n][1] are the nodes);
+// M[j][i] = the coefficient of ξ^i in the Chebyshev polynomial T_j.
+struct ChebyshevTables {
+  std::array<std::array<std::array<double, kMaxNodes>, kMaxNodes>, kMaxNodes + 1> T{};
+  std::array<std::array<double, kMaxNodes>, kMaxNodes> M{};
+};
+
+inline const ChebyshevTables& chebyshev_tables() {
+  static const ChebyshevTables tables = [] {
+    ChebyshevTables t;
     for (int m = 1; m <= kMaxNodes; ++m)
-      for (int jj = 0; jj < m; ++jj)
-        for (int kk = 0; kk < m; ++kk) t[m][jj][kk] = std::cos(jj * 3.14159265358979323846 * (2 * kk + 1) / (2 * m));
+      for (int j = 0; j < m; ++j)
+        for (int k = 0; k < m; ++k) t.T[m][j][k] = std::cos(j * 3.14159265358979323846 * (2 * k + 1) / (2 * m));
+    t.M[0][0] = 1.0;
+    if (kMaxNodes > 1) t.M[1][1] = 1.0;
+    for (int j = 2; j < kMaxNodes; ++j)  // T_j = 2ξ T_{j-1} - T_{j-2}
+      for (int i = 0; i < kMaxNodes; ++i) t.M[j][i] = (i > 0 ? 2.0 * t.M[j - 1][i - 1] : 0.0) - t.M[j - 2][i];
     return t;
   }();
-  return table[n][j][k];
+  return tables;
 }
 
 }  // namespace poly_detail
 
-/// The Chebyshev node k of n on [-1, 1], cos(π(2k + 1)/(2n)), for n <= kMaxDegree + 1.
-inline double chebyshev_node(int k, int n) {
-  return poly_detail::chebyshev_t(n, 1, k);
-}
-
-/// False when the polynomial through the values f[k] at the n Chebyshev nodes has no root in
-/// [-1, 1] provably: in the Chebyshev basis (|T_j| <= 1 there) its constant coefficient outweighs
-/// all others. A cheap exclusion before any root is searched.
-inline bool may_have_root(const double* f, int n) {
-  double c0 = 0.0, rest = 0.0;
-  for (int k = 0; k < n; ++k) c0 += f[k];
-  c0 /= n;
-  for (int j = 1; j < n; ++j) {
-    double cj = 0.0;
-    for (int k = 0; k < n; ++k) cj += f[k] * poly_detail::chebyshev_t(n, j, k);
-    rest += std::abs(cj);
-  }
-  return std::abs(c0) <= 2.0 * rest / n * (1.0 + 1e-9);
-}
-
-/// The polynomial of degree n - 1 through (xi[k], f[k]), k < n (distinct nodes): Newton's divided
-/// differences, expanded to coefficients.
-inline Poly interpolate(const double* xi, const double* f, int n) {
-  double d[Poly::kMaxDegree + 1];
-  for (int k = 0; k < n; ++k) d[k] = f[k];
-  for (int level = 1; level < n; ++level)
-    for (int k = n - 1; k >= level; --k) d[k] = (d[k] - d[k - 1]) / (xi[k] - xi[k - level]);
-  Poly p = Poly::constant(d[n - 1]);
-  for (int k = n - 2; k >= 0; --k) {
-    // p = p·(x - xi[k]) + d[k]
-    p.degree += 1;
-    for (int i = p.degree; i >= 1; --i) p.c[i] = p.c[i - 1] - xi[k] * p.c[i];
-    p.c[0] = d[k] - xi[k] * p.c[0];
-  }
-  return p;
-}
-
 /// The polynomial of degree `degree` that f (a function of ξ ∈ [-1, 1], polynomial of at most that
-/// degree) is, from its values at the Chebyshev nodes, into p; false (p unset) when it provably
-/// has no root in [-1, 1]. Callers map their interval onto ξ, which keeps the coefficients well
-/// conditioned.
+/// degree) is, from its values at the Chebyshev nodes, into p (coefficients of ξ^k); false (p unset)
+/// when it provably has no root in [-1, 1]: in the Chebyshev basis (|T_j| <= 1 there) its constant
+/// coefficient outweighs all others. Callers map their interval onto ξ, which keeps the
+/// coefficients well conditioned.
 template <class F>
 bool fit_polynomial(F&& f, int degree, Poly& p) {
-  double xi[Poly::kMaxDegree + 1], fx[Poly::kMaxDegree + 1];
+  const poly_detail::ChebyshevTables& tab = poly_detail::chebyshev_tables();
   const int n = degree + 1;
-  for (int k = 0; k < n; ++k) {
-    xi[k] = chebyshev_node(k, n);
-    fx[k] = f(xi[k]);
+  const auto& T = tab.T[n];
+  double fx[poly_detail::kMaxNodes], cj[poly_detail::kMaxNodes] = {};
+  for (int k = 0; k < n; ++k) fx[k] = f(T[1][k]);
+  // Discrete Chebyshev transform: exact for polynomials of degree < n.
+  double rest = 0.0;
+  for (int j = 0; j < n; ++j) {
+    double sum = 0.0;
+    for (int k = 0; k < n; ++k) sum += fx[k] * T[j][k];
+    cj[j] = (j == 0 ? 1.0 : 2.0) * sum / n;
+    if (j > 0) rest += std::abs(cj[j]);
   }
-  if (!may_have_root(fx, n)) return false;
-  p = interpolate(xi, fx, n);
+  if (std::abs(cj[0]) > rest * (1.0 + 1e-9)) return false;
+  p = Poly{};
+  p.degree = degree;
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i <= j; ++i) p.c[i] += cj[j] * tab.M[j][i];
   return true;
 }
 

@@ -65,7 +65,7 @@ TEST(OtgProperty, FamiliesPlain) {
         const Family f = i % 3 == 0 ? Family::ruckig : i % 3 == 1 ? Family::book : Family::edge;
         return family_check(f, {}, {}, r);
       },
-      0.00041);
+      0.00033);
 }
 
 // Memorylessness: a fresh calculation from any state on the trajectory reproduces its rest.
