@@ -928,7 +928,8 @@ void step1_polynomial(const Profile& prefix, const State& s, double pf, double v
         std::max(amin, -std::sqrt(std::max(0.0, 2.0 * J * (c.l.vmax - vfm))) * (1.0 + 1e-9) - 1e-300);
     {
       // NONE in the tail's bottom acceleration u ∈ [amin, 0]: +J to the peak a1 = ±s, s² = u² - C,
-      // -J to u, +J to zero. A² - s²·B² of the end position A + s·B has degree 6 in u.
+      // -J to u, +J to zero. The end position is A + s·B (A cubic, B quadratic in u, leading terms
+      // -u³/J² and u²/J²), so A² - s²·B² has degree 4: its u⁶ and u⁵ terms cancel.
       const double C = J * (v0 - vfm) - 0.5 * a0 * a0;
       auto end_position = [&](double u) {
         const double q = u * u - C;
@@ -955,7 +956,7 @@ void step1_polynomial(const Profile& prefix, const State& s, double pf, double v
           c, d, prefix, [&](double t, Profile* out) { return family_none(c, t, out); }, 0.0, 0.0, target, l, found);
       double roots[Poly::kMaxDegree];
       bool continue_none = true;
-      const int n = polynomial_roots(raw, 6, u_lowest, 0.0, roots);
+      const int n = polynomial_roots(raw, 4, u_lowest, 0.0, roots);
       // Near the target at rest relative to vf, the other branch is the formal path that undoes its
       // first arc (t1 < 0): it ends on target for every u and the product carries no information.
       if (largest_product <= 1e-9 * largest_term) {

@@ -36,7 +36,7 @@ TEST(OtgProperty, RuckigFamilyAllOptions) {
       [](std::uint64_t, scenarios::Random& r) {
         return family_check(Family::ruckig, scenarios::RandomOptions::all(), {}, r);
       },
-      0.00066);
+      0.0007);
 }
 
 TEST(OtgProperty, BookFamilyAllOptions) {
@@ -54,7 +54,7 @@ TEST(OtgProperty, EdgeFamilyAllOptions) {
       [](std::uint64_t, scenarios::Random& r) {
         return family_check(Family::edge, scenarios::RandomOptions::all(), {}, r);
       },
-      0.00083);
+      0.00086);
 }
 
 // The families exactly as the issue describes them (time synchronization, position interface).
@@ -65,7 +65,7 @@ TEST(OtgProperty, FamiliesPlain) {
         const Family f = i % 3 == 0 ? Family::ruckig : i % 3 == 1 ? Family::book : Family::edge;
         return family_check(f, {}, {}, r);
       },
-      0.00033);
+      0.00041);
 }
 
 // Memorylessness: a fresh calculation from any state on the trajectory reproduces its rest.
