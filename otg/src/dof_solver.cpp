@@ -927,7 +927,7 @@ void step1_polynomial(const Profile& prefix, const State& s, double pf, double v
     const double u_lowest =
         std::max(amin, -std::sqrt(std::max(0.0, 2.0 * J * (c.l.vmax - vfm))) * (1.0 + 1e-9) - 1e-300);
     {
-      // NONE in the tail's bottom acceleration u ∈ [amin, 0]: +J to the peak a1 = ±s, s² = u² - C,
+      // NONE in the tail's bottom acceleration u ∈ [u_lowest, 0]: +J to the peak a1 = ±s, s² = u² - C,
       // -J to u, +J to zero. The end position is A + s·B (A cubic, B quadratic in u, leading terms
       // -u³/J² and u²/J²), so A² - s²·B² has degree 4: its u⁶ and u⁵ terms cancel.
       const double C = J * (v0 - vfm) - 0.5 * a0 * a0;
@@ -1012,7 +1012,7 @@ void step1_polynomial(const Profile& prefix, const State& s, double pf, double v
     }
     const double a_top = at_amax.acceleration;
     if (a_top > 0.0) {
-      // ACC0 in u ∈ [amin, 0]: the plateau at a_top ends at v2 = vf + (2u² - a²)/(2J), then -J to u
+      // ACC0 in u ∈ [u_lowest, 0]: the plateau at a_top ends at v2 = vf + (2u² - a²)/(2J), then -J to u
       // and +J to zero: degree 4.
       auto raw_acc0 = [&](double u) {
         const double v2 = vfm + (2.0 * u * u - a_top * a_top) / (2.0 * J);

@@ -16,22 +16,10 @@ namespace reflexplan::otg::detail {
 
 /// The polynomial sum over k of c[k]·x^k, degree at most kMaxDegree.
 struct Poly {
-  static constexpr int kMaxDegree = 8;
+  static constexpr int kMaxDegree = 6;  // the families need 4
   std::array<double, kMaxDegree + 1> c{};
   int degree = 0;  // no coefficient beyond this index is nonzero
 
-  static Poly constant(double c0) {
-    Poly p;
-    p.c[0] = c0;
-    return p;
-  }
-  static Poly linear(double c0, double c1) {
-    Poly p;
-    p.c[0] = c0;
-    p.c[1] = c1;
-    p.degree = 1;
-    return p;
-  }
   double operator()(double x) const {
     double r = c[degree];
     for (int k = degree - 1; k >= 0; --k) r = r * x + c[k];
@@ -64,7 +52,7 @@ struct Poly {
 /// Numbers A + s·B with s = sqrt(q) kept symbolic (s² = q): the family without acceleration
 /// plateaus, written in its tail's bottom acceleration, has its peak acceleration ±s. Integrating
 /// in this ring gives both branches' end positions A ± s·B at once, and A² - q·B² (zero on
-/// either branch) is a polynomial in the parameter.
+/// either branch) is a polynomial in the parameter, also where s is imaginary.
 struct SqrtNumber {
   double A = 0.0, B = 0.0, q = 0.0;
 };
