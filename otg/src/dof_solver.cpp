@@ -420,13 +420,14 @@ struct VelocityChange {
   double duration() const { return t1 + t2 + t3; }
 };
 
-VelocityChange velocity_change(double v, double a, double vt, const DofLimits& l, double snap = 1e-14) {
+VelocityChange velocity_change(double v, double a, double vt, const DofLimits& l, double snap = 1e-14,
+                               double past_scale = 0.0) {
   const double J = l.jerk;
   const double v_natural = v + a * std::abs(a) / (2.0 * J);  // velocity when a is brought to 0 at once
   VelocityChange c{};
   // At vt = v_natural the durations depend on the square root of the difference: snap a difference
   // at the level of rounding to the single arc that brings a to zero.
-  if (std::abs(vt - v_natural) <= snap * (std::abs(v) + std::abs(vt) + a * a / J)) {
+  if (std::abs(vt - v_natural) <= snap * (std::abs(v) + std::abs(vt) + a * a / J + past_scale)) {
     c = {0.0, 0.0, std::abs(a) / J, a > 0 ? J : -J, 0.0, a > 0 ? -J : J};
     return c;
   }
@@ -1600,8 +1601,10 @@ bool time_optimal_velocity(const State& start, double vf, const DofLimits& l, Pr
   // The position is free, so a wider snap costs nothing but an end velocity off by 1e-12 of the
   // motion's scale, and it keeps a state fed back from a long motion (whose velocity carries the
   // rounding of the larger velocities it passed) on the single final arc instead of a sqrt-sized
-  // detour.
-  push(profile, velocity_change(s.velocity, s.acceleration, vf, l, 1e-12), vf);
+  // detour. The scale of such a past: the velocity limits and what a full acceleration arc changes
+  // (the current state alone, near its end, is far smaller).
+  const double past = std::max({l.vmax, -l.vmin, l.amax * l.amax / l.jerk, l.amin * l.amin / l.jerk});
+  push(profile, velocity_change(s.velocity, s.acceleration, vf, l, 1e-12, past), vf);
   return true;
 }
 

@@ -36,7 +36,7 @@ TEST(OtgProperty, RuckigFamilyAllOptions) {
       [](std::uint64_t, scenarios::Random& r) {
         return family_check(Family::ruckig, scenarios::RandomOptions::all(), {}, r);
       },
-      0.0007);
+      0.000666);
 }
 
 TEST(OtgProperty, BookFamilyAllOptions) {
@@ -54,7 +54,7 @@ TEST(OtgProperty, EdgeFamilyAllOptions) {
       [](std::uint64_t, scenarios::Random& r) {
         return family_check(Family::edge, scenarios::RandomOptions::all(), {}, r);
       },
-      0.00086);
+      0.000799);
 }
 
 // The families exactly as the issue describes them (time synchronization, position interface).
