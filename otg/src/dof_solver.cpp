@@ -942,14 +942,26 @@ void step1_polynomial(const Profile& prefix, const State& s, double pf, double v
         return SqrtNumber{e.position.A - dp, e.position.B, q};
       };
       double largest_product = 0.0, largest_term = 0.0;
+      // One branch's end position, formally (durations of either sign), for a real peak a1.
+      auto branch = [&](double u, double a1) {
+        return integrate(integrate(integrate(start, J, (a1 - a0) / J), -J, (a1 - u) / J), J, -u / J).position - dp;
+      };
       auto raw = [&](double u) {
-        const SqrtNumber e = end_position(u);
         // Both branches' residuals multiplied: better conditioned than A² - q·B² where they are
-        // large (long formal motions far from the solutions).
-        const double sB = std::sqrt(std::abs(e.q)) * e.B;
-        const double product = e.q >= 0.0 ? (e.A + sB) * (e.A - sB) : e.A * e.A + sB * sB;
+        // large (long formal motions far from the solutions). Where s is imaginary the product is
+        // A² + |q|·B², from the ring.
+        const double q = u * u - C;
+        double product, term;
+        if (q >= 0.0) {
+          const double s_ = std::sqrt(q), f_plus = branch(u, s_), f_minus = branch(u, -s_);
+          product = f_plus * f_minus;
+          term = 0.5 * (f_plus * f_plus + f_minus * f_minus);
+        } else {
+          const SqrtNumber e = end_position(u);
+          term = product = e.A * e.A - e.q * e.B * e.B;
+        }
         largest_product = std::max(largest_product, std::abs(product));
-        largest_term = std::max(largest_term, e.A * e.A + std::abs(e.q) * e.B * e.B);
+        largest_term = std::max(largest_term, term);
         return product;
       };
       // The member without the first arc (t1 = 0, a boundary inside the u range).

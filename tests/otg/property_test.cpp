@@ -54,7 +54,7 @@ TEST(OtgProperty, EdgeFamilyAllOptions) {
       [](std::uint64_t, scenarios::Random& r) {
         return family_check(Family::edge, scenarios::RandomOptions::all(), {}, r);
       },
-      0.000799);
+      0.000766);
 }
 
 // The families exactly as the issue describes them (time synchronization, position interface).
