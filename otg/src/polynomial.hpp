@@ -41,12 +41,6 @@ struct Poly {
     for (int k = 1; k <= degree; ++k) d.c[k - 1] = k * c[k];
     return d;
   }
-  /// The largest magnitude of a term c[k]·x^k over |x| <= r: the scale that rounding refers to.
-  double scale(double r) const {
-    double s = 0.0, rk = 1.0;
-    for (int k = 0; k <= degree; ++k, rk *= r) s = std::max(s, std::abs(c[k]) * rk);
-    return s;
-  }
 };
 
 /// Numbers A + s·B with s = sqrt(q) kept symbolic (s² = q): the family without acceleration
@@ -149,18 +143,6 @@ inline void sort_small(double* x, int n) {
     for (int j = i; j > 0 && x[j] < x[j - 1]; --j) std::swap(x[j], x[j - 1]);
 }
 
-// Drops leading coefficients whose terms are below rounding of the polynomial's scale on |x| <= r.
-inline Poly trimmed(Poly p, double r) {
-  const double s = p.scale(r);
-  double rk = 1.0;
-  for (int k = 0; k < p.degree; ++k) rk *= r;
-  while (p.degree > 0 && std::abs(p.c[p.degree]) * rk <= 1e-15 * s) {
-    p.c[p.degree--] = 0.0;
-    rk /= r;
-  }
-  return p;
-}
-
 // The root in [a, b] of p, monotone there with p(a) = fa, p(b) = fb of opposite signs: Newton
 // steps from the secant point, kept inside the shrinking bracket (bisection when one leaves it).
 inline double monotone_root(const Poly& p, double a, double b, double fa, double fb, double tol) {
@@ -187,14 +169,21 @@ inline double monotone_root(const Poly& p, double a, double b, double fa, double
 // tol: the absolute accuracy wanted for the roots (critical points need less: they only separate
 // the monotone pieces).
 inline int roots_in(const Poly& q, double lo, double hi, double r, double* out, int max_roots, double tol) {
-  const Poly p = trimmed(q, r);
-  int n = 0;
-  {
-    // No root where the constant term outweighs all others on |x| <= r.
-    double rest = 0.0, rk = 1.0;
-    for (int k = 1; k <= p.degree; ++k) rest += std::abs(p.c[k]) * (rk *= r);
-    if (std::abs(p.c[0]) > rest * (1.0 + 1e-12)) return 0;
+  // The terms' magnitudes on |x| <= r: their largest is the scale rounding refers to; leading
+  // coefficients below its rounding are dropped; no root where the constant term outweighs the rest.
+  double term[Poly::kMaxDegree + 1], scale = 0.0, rest = 0.0, rk = 1.0;
+  for (int k = 0; k <= q.degree; ++k, rk *= r) {
+    term[k] = std::abs(q.c[k]) * rk;
+    scale = std::max(scale, term[k]);
+    if (k > 0) rest += term[k];
   }
+  Poly p = q;
+  while (p.degree > 0 && term[p.degree] <= 1e-15 * scale) {
+    rest -= term[p.degree];
+    p.c[p.degree--] = 0.0;
+  }
+  if (term[0] > rest * (1.0 + 1e-12)) return 0;
+  int n = 0;
   auto add = [&](double x) {
     if (n < max_roots && x >= lo && x <= hi) out[n++] = x;
   };
@@ -229,7 +218,7 @@ inline int roots_in(const Poly& q, double lo, double hi, double r, double* out, 
   for (int k = 0; k < nc; ++k)
     if (crit[k] > pts[np - 1] && crit[k] < hi) pts[np++] = crit[k];
   pts[np++] = hi;
-  const double touch = 1e-10 * p.scale(r);
+  const double touch = 1e-10 * scale;
   double f_prev = p(pts[0]);
   if (f_prev == 0.0) add(pts[0]);
   for (int k = 0; k + 1 < np; ++k) {
