@@ -338,7 +338,8 @@ struct Target {
 
 // True when `p` (already in original coordinates) stays within the limits from its first segment on
 // and ends at the target. Segment durations must be finite and non-negative.
-bool valid_profile(const Profile& p, const Target& target, const DofLimits& l) {
+// With `on_target` given, the end position is not a condition of the result but reported there.
+bool valid_profile(const Profile& p, const Target& target, const DofLimits& l, bool* on_target = nullptr) {
   const double vtol_hi = limit_tolerance(l.vmax), vtol_lo = limit_tolerance(l.vmin);
   const double atol_hi = limit_tolerance(l.amax), atol_lo = limit_tolerance(l.amin);
   // A profile that starts after a brake may begin slightly outside the velocity limits, heading
@@ -400,9 +401,12 @@ bool valid_profile(const Profile& p, const Target& target, const DofLimits& l) {
   // from a longer motion before it (a short remainder cannot correct the rounding of its past).
   if (std::abs(s.acceleration) > 1e-10) return false;
   if (std::abs(s.velocity - target.velocity) > 1e-8 * std::max(1.0, std::abs(target.velocity))) return false;
-  if (target.check_position) {
+  if (target.check_position || on_target) {
     const double miss = std::abs(s.position - target.position);
-    if (miss > 1e-8 * std::max(1.0, magnitude) || miss > 1e-11 * span + 1e-12 * magnitude + 1e-300) {
+    const bool hit = !(miss > 1e-8 * std::max(1.0, magnitude) || miss > 1e-11 * span + 1e-12 * magnitude + 1e-300);
+    if (on_target) {
+      *on_target = hit;
+    } else if (!hit) {
       return false;
     }
   }
@@ -1497,9 +1501,9 @@ bool fixed_time_position(const State& start, double pf, double vf, const DofLimi
     Profile main;
     main.reset(s);
     append_mirrored(main, member_mirrored, d);
-    const Target loose{pf, vf, false};
-    if (!valid_profile(main, loose, l)) return false;
-    if (valid_profile(main, target, l)) {
+    bool hit = false;
+    if (!valid_profile(main, target, l, &hit)) return false;
+    if (hit) {
       finish(main);
       return true;
     }
