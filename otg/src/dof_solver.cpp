@@ -837,7 +837,8 @@ Domain none_domain(const Step1Context& c) {
 // ---- Step 1 in closed form: each family's end position is a polynomial in its parameter ----
 
 // Secant steps on the family's own residual g from the polynomial's root x0 within [lo, hi]: the
-// coefficients carry rounding (and, for NONE, a squared equation), the residual does not.
+// coefficients carry rounding (and, for NONE, come from the product of both branches), the residual
+// does not.
 template <class G>
 double polish_root(G&& g, double x0, double lo, double hi) {
   double x_best = x0, f_best = g(x0);
