@@ -10,7 +10,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <limits>
 
 namespace reflexplan::otg::detail {
 
@@ -137,7 +136,7 @@ bool fit_polynomial(F&& f, int degree, Poly& p) {
 
 namespace poly_detail {
 
-// Ascending order of a few values (insertion sort: no library call for at most nine).
+// Ascending order of a few values (insertion sort: no library call for at most seven).
 inline void sort_small(double* x, int n) {
   for (int i = 1; i < n; ++i)
     for (int j = i; j > 0 && x[j] < x[j - 1]; --j) std::swap(x[j], x[j - 1]);
