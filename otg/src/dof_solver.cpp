@@ -839,10 +839,15 @@ Domain none_domain(const Step1Context& c) {
 // Secant steps on the family's own residual g from the polynomial's root x0 within [lo, hi]: the
 // coefficients carry rounding (and, for NONE, come from the product of both branches), the residual
 // does not.
+// A polished parameter and the residual there (NaN when the family is undefined at the start).
+struct Polished {
+  double x, f;
+};
+
 template <class G>
-double polish_root(G&& g, double x0, double lo, double hi) {
+Polished polish_root(G&& g, double x0, double lo, double hi) {
   double x_best = x0, f_best = g(x0);
-  if (std::isnan(f_best) || f_best == 0.0) return x0;
+  if (std::isnan(f_best) || f_best == 0.0) return {x0, f_best};
   const double width = std::max(hi - lo, 1e-300);
   double x_prev = x0, f_prev = f_best;
   double x = std::clamp(x0 + (x0 < 0.5 * (lo + hi) ? 1.0 : -1.0) * 1e-9 * width, lo, hi);
@@ -856,7 +861,7 @@ double polish_root(G&& g, double x0, double lo, double hi) {
     if (next == x) break;
     x = next;
   }
-  return x_best;
+  return {x_best, f_best};
 }
 
 // Builds the member at x, adds it as a candidate when valid; true when added.
@@ -911,7 +916,8 @@ void solve_polynomial(const Step1Context& c, double d, const Profile& prefix, Ra
   double roots[Poly::kMaxDegree];
   const int n = polynomial_roots(raw, degree, lo, hi, roots);
   auto g = [&](double x) { return family(x, nullptr); };
-  for (int r = 0; r < n; ++r) add_member(c, d, prefix, family, polish_root(g, roots[r], lo, hi), target, limits, found);
+  for (int r = 0; r < n; ++r)
+    add_member(c, d, prefix, family, polish_root(g, roots[r], lo, hi).x, target, limits, found);
   add_boundary_members(c, d, prefix, family, lo, hi, target, limits, found);
 }
 
@@ -990,17 +996,18 @@ void step1_polynomial(const Profile& prefix, const State& s, double pf, double v
           if (s0 != 0.0 && std::abs(e.A + sign * s0 * e.B) > std::abs(e.A - sign * s0 * e.B)) continue;
           if (s0 == 0.0 && sign < 0.0) continue;
           auto family = [&](double u, Profile* out) { return family_none_u(c, u, sign, out); };
-          if (std::isnan(family(u0, nullptr))) continue;
-          const double u = polish_root([&](double x) { return family(x, nullptr); }, u0, u_lowest, 0.0);
-          const double f_u = std::abs(family(u, nullptr));
+          const Polished in_u = polish_root([&](double x) { return family(x, nullptr); }, u0, u_lowest, 0.0);
+          if (std::isnan(in_u.f)) continue;
+          const double u = in_u.x, f_u = std::abs(in_u.f);
           // Next to a1 = 0 the residual is not smooth in u: unless u resolved the end to rounding,
           // polish in t1 as well and keep the more accurate member first.
           const double t1_0 = non_negative((sign * s0 - a0) / J, (s0 + std::abs(a0)) / J);
           auto in_t1 = [&](double t, Profile* out) { return family_none(c, t, out); };
           double t = kNaN, f_t = kNaN;
           if (!(f_u <= 1e-14 * (1.0 + std::abs(c.pf) + std::abs(c.s.position))) && t1_0 >= 0.0) {
-            t = polish_root([&](double x) { return in_t1(x, nullptr); }, t1_0, 0.0, t1_max);
-            f_t = std::abs(in_t1(t, nullptr));
+            const Polished p = polish_root([&](double x) { return in_t1(x, nullptr); }, t1_0, 0.0, t1_max);
+            t = p.x;
+            f_t = std::abs(p.f);
           }
           if (f_t < f_u) {
             if (!add_member(c, d, prefix, in_t1, t, target, l, found))
