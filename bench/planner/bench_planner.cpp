@@ -19,7 +19,7 @@
 #include <numeric>
 #include <vector>
 
-#include "duration_bound.hpp"
+#include "joint_straightening.hpp"  // execution_lower_bound (planner/src)
 #include "reflexplan/planner/planner.hpp"
 #include "scenes.hpp"
 
@@ -92,7 +92,7 @@ void BM_VelocityVsStopAndGo(benchmark::State& state) {
     const double b = std::accumulate(without.leg_durations.begin(), without.leg_durations.end(), 0.0);
     ratios.push_back(a / b);
     ratios_heuristic.push_back(h / b);
-    bounds.push_back(test::duration_lower_bound(path, limits) / b);
+    bounds.push_back(planner::detail::execution_lower_bound(path, limits) / b);
   }
   state.SetLabel(s.name);
   state.counters["ratio"] = ratios.empty() ? 0.0 : std::accumulate(ratios.begin(), ratios.end(), 0.0) / ratios.size();

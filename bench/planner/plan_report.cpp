@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "duration_bound.hpp"
+#include "joint_straightening.hpp"  // execution_lower_bound (planner/src)
 #include "reflexplan/planner/planner.hpp"
 #include "scenes.hpp"
 
@@ -117,7 +117,7 @@ int main(int argc, char** argv) {
       d_opt.push_back(tc);
       r_heur.push_back(tb / ta);
       r_opt.push_back(tc / ta);
-      const double lb = test::duration_lower_bound(path, limits);
+      const double lb = planner::detail::execution_lower_bound(path, limits);
       r_lb.push_back(lb / ta);
       t_plan.push_back(geo.plan.planning_time);
       t_simp.push_back(geo.plan.simplification_time);

@@ -63,8 +63,12 @@ double straightening_cost(const Path& path, const Limits& limits) {
     }
     stop_and_go += rest_to_rest_duration(len, v, a, jk);
   }
+  return stop_and_go + execution_lower_bound(path, limits);
+}
+
+double execution_lower_bound(const Path& path, const Limits& limits) {
   double bound = 0.0;
-  for (std::size_t j = 0; j < n; ++j) {
+  for (std::size_t j = 0; j < limits.dofs(); ++j) {
     double total = 0.0, run = 0.0;
     int dir = 0;
     for (std::size_t k = 1; k < path.size(); ++k) {
@@ -81,7 +85,7 @@ double straightening_cost(const Path& path, const Limits& limits) {
     total += rest_to_rest_duration(run, limits.velocity[j], limits.acceleration[j], limits.jerk[j]);
     bound = std::max(bound, total);
   }
-  return stop_and_go + bound;
+  return bound;
 }
 
 namespace {

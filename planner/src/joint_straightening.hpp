@@ -19,10 +19,14 @@ std::size_t joint_reversals(const std::vector<std::vector<double>>& path);
 /// Time-optimal jerk-limited rest-to-rest duration over distance d >= 0 (closed form).
 double rest_to_rest_duration(double d, double v, double a, double jerk);
 
+/// A lower bound on the duration of any jerk-limited execution through the vertices in order, from
+/// rest to rest: each joint must stop where its coordinate sequence reverses, so it needs at least
+/// the sum of its rest-to-rest durations over its monotone runs; the largest of these sums (s).
+double execution_lower_bound(const std::vector<std::vector<double>>& path, const Limits& limits);
+
 /// The cost the straightening minimizes: the stop-and-go duration of the path (rest to rest on
 /// every edge, phase synchronized = time-optimal along the line with the line-scaled limits) plus
-/// the duration lower bound of any execution through the vertices (each joint stops where its
-/// coordinate sequence reverses; the largest per-joint sum over its monotone runs).
+/// execution_lower_bound.
 double straightening_cost(const std::vector<std::vector<double>>& path, const Limits& limits);
 
 struct JointStraighteningStats {

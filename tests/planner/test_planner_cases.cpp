@@ -9,6 +9,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "joint_straightening.hpp"
+#include "reflexplan/otg/otg.hpp"
 #include "reflexplan/planner/json.hpp"
 #include "reflexplan/planner/planner.hpp"
 #include "scenes.hpp"
@@ -609,3 +611,23 @@ TEST(PlanJson, RoundTripAndErrors) {
 
 }  // namespace
 }  // namespace reflexplan::test
+
+// The straightening's cost and the benchmark's lower bound use a closed-form rest-to-rest duration;
+// it must be the OTG's time-optimal one (every regime: jerk only, acceleration limit, cruise).
+TEST(JointStraightening, RestToRestDurationIsTheOtgs) {
+  REFLEXPLAN_SEEDED(31);
+  std::mt19937_64 g(seed);
+  std::uniform_real_distribution<double> U(-2.0, 2.0);
+  for (int trial = 0; trial < 3000; ++trial) {
+    const double d = std::pow(10.0, U(g)), v = std::pow(10.0, U(g)), a = std::pow(10.0, U(g)), j = std::pow(10.0, U(g));
+    reflexplan::otg::Input in(1);
+    in.target_position = {d};
+    in.max_velocity = {v};
+    in.max_acceleration = {a};
+    in.max_jerk = {j};
+    reflexplan::otg::Trajectory t(1);
+    ASSERT_FALSE(reflexplan::otg::is_error(reflexplan::otg::calculate(in, t))) << "trial " << trial;
+    EXPECT_NEAR(reflexplan::planner::detail::rest_to_rest_duration(d, v, a, j), t.duration, 1e-9 * t.duration)
+        << "trial " << trial << ": d " << d << " v " << v << " a " << a << " j " << j;
+  }
+}
