@@ -172,6 +172,18 @@ bool phase_synchronize(const Input& in, Trajectory& traj, bool& nothing_moves) {
         return false;
       }
     }
+    // The DOFs start on the line only to the collinearity tolerance, and each DOF's profile
+    // integrates from its own state: over a long motion a start velocity 1e-12 off the line would
+    // miss the target by 1e-12·T. The line is taken only where that stays rounding.
+    const double T = line_profile.duration();
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!in.enabled[i]) continue;
+      const double dv0 = std::abs(in.current_velocity[i] - dir[i] * s_v0);
+      const double da0 = std::abs(in.current_acceleration[i] - dir[i] * s_a0);
+      const double miss_v = dv0 + da0 * T, miss_p = dv0 * T + 0.5 * da0 * T * T;
+      if (miss_v > 1e-10 * std::max(1.0, std::abs(in.target_velocity[i]))) return false;
+      if (!velocity_interface && miss_p > 1e-10 * std::max(1.0, std::abs(in.target_position[i]))) return false;
+    }
   }
   traj.duration = line_profile.duration();
   for (std::size_t i = 0; i < n; ++i) {

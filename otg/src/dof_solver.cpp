@@ -413,6 +413,17 @@ bool valid_profile(const Profile& p, const Target& target, const DofLimits& l, b
   return true;
 }
 
+// A velocity difference from a state fed back from a longer motion to a target it is meant to reach
+// exactly: rounding when it is within 1e-12 of the velocities that motion can have had (the
+// velocity limits, and what a full acceleration arc adds, e.g. the overshoot of a Variant B start
+// at a limit), but never more than 1e-9 of the target (a tenth of the issue's accuracy), so that a
+// small, real velocity change under a large acceleration limit and a small jerk is not taken for it.
+bool within_past_rounding(double difference, double v, double vt, double a, const DofLimits& l) {
+  const double past = std::max({l.vmax, -l.vmin, l.amax * l.amax / l.jerk, l.amin * l.amin / l.jerk});
+  const double scale = std::abs(v) + std::abs(vt) + a * a / l.jerk + past;
+  return std::abs(difference) <= std::min(1e-12 * scale, 1e-9 * std::max(1.0, std::abs(vt)));
+}
+
 // ---------------------------------------------------------------------------------------------
 // Time-optimal velocity change (seed 7.3), up-normalized limits: from (v, a) with a within limits to
 // (vt, 0). Appends its (at most three) segments to `p`; returns the duration. Also gives the position
@@ -424,14 +435,16 @@ struct VelocityChange {
   double duration() const { return t1 + t2 + t3; }
 };
 
-VelocityChange velocity_change(double v, double a, double vt, const DofLimits& l, double snap = 1e-14,
-                               double past_scale = 0.0) {
+VelocityChange velocity_change(double v, double a, double vt, const DofLimits& l, bool past_rounding = false) {
   const double J = l.jerk;
   const double v_natural = v + a * std::abs(a) / (2.0 * J);  // velocity when a is brought to 0 at once
   VelocityChange c{};
   // At vt = v_natural the durations depend on the square root of the difference: snap a difference
-  // at the level of rounding to the single arc that brings a to zero.
-  if (std::abs(vt - v_natural) <= snap * (std::abs(v) + std::abs(vt) + a * a / J + past_scale)) {
+  // at the level of rounding to the single arc that brings a to zero (of the state's own scale, or
+  // with `past_rounding` of its past's).
+  const double difference = vt - v_natural;
+  if (past_rounding ? within_past_rounding(difference, v, vt, a, l)
+                    : std::abs(difference) <= 1e-14 * (std::abs(v) + std::abs(vt) + a * a / J)) {
     c = {0.0, 0.0, std::abs(a) / J, a > 0 ? J : -J, 0.0, a > 0 ? -J : J};
     return c;
   }
@@ -1102,6 +1115,35 @@ void step1_candidates(const Profile& prefix, const State& s, double pf, double v
   }
 }
 
+// A state on the last arc of a profile (a recalculation near the end of a motion, seed criterion
+// (iv)): one arc of jerk -sign(a)·J brings a to zero and ends at the target up to the rounding the
+// state carries from its past. The families cannot take that arc: its parameters sit on their
+// boundaries, where rounding of the state puts the exact member outside (a square root of -1e-17)
+// and the nearest valid members are far slower. No profile can be faster (a reaches zero no sooner),
+// so the arc is a candidate when it ends within the rounding a past motion leaves: the velocity to
+// 1e-12 of the past's velocity scale (as the velocity interface's snap), the position to 1e-9 of
+// the positions involved (the issue allows 1e-8).
+void add_final_arc(const Profile& prefix, const State& s, double pf, double vf, const DofLimits& l,
+                   Candidates& found) {
+  const double J = l.jerk, a = s.acceleration;
+  const double t = std::abs(a) / J, j = a > 0.0 ? -J : J;
+  const State e = integrate(s, j, t);
+  if (!within_past_rounding(e.velocity - vf, s.velocity, vf, a, l)) return;
+  if (!(std::abs(e.position - pf) <= 1e-9 * std::max({1.0, std::abs(pf), std::abs(s.position)}))) return;
+  Profile& m = found.scratch;
+  m.reset(s);
+  m.push(t, j);
+  if (!valid_profile(m, {pf, vf, false}, l)) return;
+  double duration = prefix.duration();
+  for (std::size_t k = 0; k < m.count; ++k) duration += m.segments[k].duration;
+  if (found.count == 0 || duration < found.best.duration()) {
+    found.best = prefix;
+    for (std::size_t k = 0; k < m.count; ++k) found.best.push(m.segments[k].duration, m.segments[k].jerk, m.ends[k]);
+    if (found.best.count > prefix.count) found.best.snap_end({e.position, vf, 0.0});
+  }
+  if (found.count < Candidates::kMax) found.durations[found.count++] = duration;
+}
+
 // Sorted distinct durations of the candidates (near-equal ones merged).
 int distinct_durations(const Candidates& c, double* out) {
   std::array<double, Candidates::kMax> sorted = c.durations;
@@ -1364,9 +1406,11 @@ bool time_optimal_position(const State& start, double pf, double vf, const DofLi
   prefix.reset(start);
   const State s = brake(start, l, prefix, true);
   Candidates found;
+  add_final_arc(prefix, s, pf, vf, l, found);
+  const int before = found.count;
   if (closed_forms) step1_polynomial(prefix, s, pf, vf, l, found);
   // The safeguarded search (seed appendix A) when the closed forms found nothing.
-  if (found.count == 0) step1_candidates(prefix, s, pf, vf, l, found);
+  if (found.count == before) step1_candidates(prefix, s, pf, vf, l, found);
   if (found.count == 0) return false;
   double durations[Candidates::kMax];
   const int n = distinct_durations(found, durations);
@@ -1541,9 +1585,11 @@ bool fixed_time_position(const State& start, double pf, double vf, const DofLimi
       if (x2 == x1) break;
       x0 = x1, f0 = f1, x1 = x2, f1 = residual(x1);
     }
-    // Taken only when it hits the target to well within the issue's accuracy; the searches below
-    // resolve the rest (long cruises, several members).
-    if (std::abs(f1) <= 1e-10 * std::max(1.0, std::abs(pf))) {
+    // Taken only when it hits the target to rounding: a member that only comes close (the root lies
+    // just beyond the family, e.g. at a cruise of -1e-9 s) is left to the searches below, which find
+    // the exact member elsewhere; a trajectory that ends off its target by more than rounding is not
+    // reproduced by a recalculation from its own states (criterion iv).
+    if (std::abs(f1) <= 1e-13 * std::max({1.0, std::abs(pf), std::abs(s.position)})) {
       Profile m;
       m.reset(c.s);
       if (!std::isnan(family_cruise(c, x1, &m)) && consider(m, 1.0)) return true;
@@ -1625,10 +1671,8 @@ bool time_optimal_velocity(const State& start, double vf, const DofLimits& l, Pr
   // The position is free, so a wider snap costs nothing but an end velocity off by 1e-12 of the
   // motion's scale, and it keeps a state fed back from a long motion (whose velocity carries the
   // rounding of the larger velocities it passed) on the single final arc instead of a sqrt-sized
-  // detour. The scale of such a past: the velocity limits and what a full acceleration arc changes
-  // (the current state alone, near its end, is far smaller).
-  const double past = std::max({l.vmax, -l.vmin, l.amax * l.amax / l.jerk, l.amin * l.amin / l.jerk});
-  push(profile, velocity_change(s.velocity, s.acceleration, vf, l, 1e-12, past), vf);
+  // detour (the current state alone, near its end, is far smaller).
+  push(profile, velocity_change(s.velocity, s.acceleration, vf, l, true), vf);
   return true;
 }
 

@@ -88,11 +88,15 @@ std::string check_problem(const otg::Input& in, Random& random, const PropertyOp
           if (!in.enabled[i] || !close(traj.min_durations[i], T, o.check.time_tolerance)) continue;
           const double tol = o.check.evaluation_tolerance;
           // Plus the representational floor of a time t into the motion (as in check_trajectory):
-          // positions are known to about eps·V·t, which dominates for motions of days and more.
+          // an instant t is known to about eps·t, so positions to eps·V·t, velocities to eps·A·t
+          // and accelerations to eps·J·t, which dominates for motions of days and more (a sample
+          // next to a breakpoint of either trajectory).
           const double V = std::max(in.max_velocity[i], -in.min_velocity_of(i));
-          const double p_floor = 4 * std::numeric_limits<double>::epsilon() * V * (t + tau);
-          if (std::abs(p1[i] - p0[i]) > tol * std::max(1.0, std::abs(p0[i])) + p_floor || !close(v1[i], v0[i], tol) ||
-              !close(a1[i], a0[i], tol)) {
+          const double A = std::max(in.max_acceleration[i], -in.min_acceleration_of(i));
+          const double dt = 4 * std::numeric_limits<double>::epsilon() * (t + tau);
+          if (std::abs(p1[i] - p0[i]) > tol * std::max(1.0, std::abs(p0[i])) + V * dt ||
+              std::abs(v1[i] - v0[i]) > tol * std::max(1.0, std::abs(v0[i])) + A * dt ||
+              std::abs(a1[i] - a0[i]) > tol * std::max(1.0, std::abs(a0[i])) + in.max_jerk[i] * dt) {
             return "[strict-consistency] recalculated at t=" + num(t) + ", DOF " + std::to_string(i) +
                    " at t=" + num(t + tau) + " is (" + num(p1[i]) + ", " + num(v1[i]) + ", " + num(a1[i]) +
                    "), first trajectory (" + num(p0[i]) + ", " + num(v0[i]) + ", " + num(a0[i]) + ")";

@@ -178,7 +178,7 @@ TEST(OtgGenerator, RecalculationEveryCycleDoesNotDrift) {
         }
         return {};
       },
-      0.0075);
+      0.005);
 }
 
 // Runs the generator from `in`; at cycle `switch_cycle` replaces the target (and/or limits) by

@@ -36,7 +36,7 @@ TEST(OtgProperty, RuckigFamilyAllOptions) {
       [](std::uint64_t, scenarios::Random& r) {
         return family_check(Family::ruckig, scenarios::RandomOptions::all(), {}, r);
       },
-      0.000666);
+      0.0);
 }
 
 TEST(OtgProperty, BookFamilyAllOptions) {
@@ -45,7 +45,7 @@ TEST(OtgProperty, BookFamilyAllOptions) {
       [](std::uint64_t, scenarios::Random& r) {
         return family_check(Family::book, scenarios::RandomOptions::all(), {}, r);
       },
-      0.00013);
+      0.0);
 }
 
 TEST(OtgProperty, EdgeFamilyAllOptions) {
@@ -54,7 +54,7 @@ TEST(OtgProperty, EdgeFamilyAllOptions) {
       [](std::uint64_t, scenarios::Random& r) {
         return family_check(Family::edge, scenarios::RandomOptions::all(), {}, r);
       },
-      0.000766);
+      0.0);
 }
 
 // The families exactly as the issue describes them (time synchronization, position interface).
@@ -65,7 +65,7 @@ TEST(OtgProperty, FamiliesPlain) {
         const Family f = i % 3 == 0 ? Family::ruckig : i % 3 == 1 ? Family::book : Family::edge;
         return family_check(f, {}, {}, r);
       },
-      0.00041);
+      0.0);
 }
 
 // Memorylessness: a fresh calculation from any state on the trajectory reproduces its rest.
@@ -80,7 +80,7 @@ TEST(OtgProperty, RecalculationReproducesTrajectory) {
         const Family f = i % 3 == 0 ? Family::ruckig : i % 3 == 1 ? Family::book : Family::edge;
         return family_check(f, scenarios::RandomOptions::all(), po, r);
       },
-      0.0055);
+      0.00025);
 }
 
 // Rest-to-rest, symmetric limits: the textbook closed form of the time-optimal duration.
