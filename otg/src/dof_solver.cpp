@@ -571,6 +571,17 @@ struct Candidates {
   Profile scratch;  // the member being built (reused: a Profile is large to clear)
 };
 
+// Whether a valid candidate of `duration` with `segments` segments becomes the fastest. Candidates
+// equally fast to rounding are the same optimum in different families (a cruise on the velocity
+// limit, or a velocity dip of 1e-5 s whose position loss is below rounding): the one with fewer
+// segments is kept, since a recalculation from its states can reproduce it (a dip's arcs hang on
+// the square root of a velocity difference of 1e-11, resolved only to 1e-4 of itself).
+bool replaces_best(const Candidates& found, double duration, std::size_t segments) {
+  if (found.count == 0) return true;
+  const double best = found.best.duration(), tie = 1e-12 * std::max(1.0, best);
+  return duration < best - tie || (duration <= best + tie && segments < found.best.count);
+}
+
 // Builds the main profile (after the brake) for one family member into `out` (mirrored coords,
 // starting at `s`), or returns the position residual only when out == nullptr.
 // ---- Step 1 families (up direction, mirrored coordinates) ----
@@ -708,7 +719,7 @@ void add_candidate(const Profile& prefix, const Profile& member, double d, const
     return;
   double duration = prefix.duration();  // summed in the order Profile::duration() sums
   for (std::size_t k = 0; k < member.count; ++k) duration += member.segments[k].duration;
-  if (found.count == 0 || duration < found.best.duration()) {
+  if (replaces_best(found, duration, prefix.count + member.count)) {
     found.best = prefix;
     append_mirrored(found.best, member, d);
   }
@@ -1136,7 +1147,7 @@ void add_final_arc(const Profile& prefix, const State& s, double pf, double vf, 
   if (!valid_profile(m, {pf, vf, false}, l)) return;
   double duration = prefix.duration();
   for (std::size_t k = 0; k < m.count; ++k) duration += m.segments[k].duration;
-  if (found.count == 0 || duration < found.best.duration()) {
+  if (replaces_best(found, duration, prefix.count + m.count)) {
     found.best = prefix;
     for (std::size_t k = 0; k < m.count; ++k) found.best.push(m.segments[k].duration, m.segments[k].jerk, m.ends[k]);
     if (found.best.count > prefix.count) found.best.snap_end({e.position, vf, 0.0});

@@ -139,6 +139,66 @@ TEST(OtgProperty, VelocityReversalNextToTheSingleArcTail) {
   }
 }
 
+// States on the last arc of a synchronized motion (found by the property suites): one arc of
+// -sign(a)·J brings the acceleration to zero on the target, up to the rounding the state carries.
+// The families' exact members are just outside them there, and their nearest valid members take
+// seconds (4.4 s, 7.4 s, 124 s instead of milliseconds); the minimum must be the arc.
+TEST(OtgProperty, StateOnItsLastArcFinishesOnIt) {
+  for (const char* line : {
+           R"({"dofs":1,"current_position":[0.40378084981948703],"current_velocity":[0.62770086368962819],"current_acceleration":[-0.00083865991997922329],"target_position":[0.40429671056687394],"target_velocity":[0.62770051907333213],"max_velocity":[9.9697648544714941],"max_acceleration":[7.9677087109797045],"max_jerk":[1.0204834659454529]})",
+           R"({"dofs":1,"current_position":[-10.474321246629074],"current_velocity":[-504.21925957527105],"current_acceleration":[-1.1127625676403454],"target_position":[-11.927103303930494],"target_velocity":[-504.22086264579565],"max_velocity":[574.27889588619871],"max_acceleration":[362.80536158265522],"max_jerk":[386.20900109777676]})",
+           R"({"dofs":1,"current_position":[4.4024501610946061],"current_velocity":[12.199143063961717],"current_acceleration":[0.00063816446660958093],"target_position":[4.6969246458252059],"target_velocity":[12.199150766268035],"max_velocity":[12.199150766268035],"max_acceleration":[0.6504988031001806],"max_jerk":[0.026437139063239103]})"}) {
+    const scenarios::OtgParse parsed = scenarios::parse_otg_input(line);
+    ASSERT_TRUE(parsed.ok) << parsed.error;
+    otg::Trajectory t(1);
+    std::string reason;
+    ASSERT_FALSE(otg::is_error(otg::calculate(parsed.input, t, &reason))) << reason << "\n" << line;
+    const double t_arc = std::abs(parsed.input.current_acceleration[0]) / parsed.input.max_jerk[0];
+    EXPECT_NEAR(t.min_durations[0], t_arc, 1e-12 * t_arc) << line;
+    EXPECT_EQ(scenarios::check_trajectory(parsed.input, t), "") << line;
+  }
+}
+
+// On the velocity limit with the target ahead at that velocity (found by the soak): the cruise is
+// the optimum, and a velocity dip of 1e-5 s (its position loss below rounding) is equally fast. The
+// dip must not be chosen: from its own states its arcs hang on the square root of a velocity
+// deficit of 4e-11, and a recalculation took 203 s instead of the remaining 17 µs.
+TEST(OtgProperty, CruiseOnTheLimitIsPreferredToAnEquallyFastDip) {
+  const scenarios::OtgParse parsed = scenarios::parse_otg_input(
+      R"({"dofs":1,"current_position":[8.283196046761937],"current_velocity":[95.70442284470404],"current_acceleration":[0],"target_position":[8.288296082743182],"target_velocity":[95.70442284470404],"max_velocity":[95.70442284470404],"max_acceleration":[1.8930220683398893],"max_jerk":[0.2928836136886866],"min_velocity":[-174.97841436688094],"min_acceleration":[-2.185725822293262]})");
+  ASSERT_TRUE(parsed.ok) << parsed.error;
+  const otg::Trajectory first = otg::calculate(parsed.input);
+  EXPECT_EQ(first.profiles[0].count, 1u);
+  for (double f : {0.1, 0.5, 0.69, 0.9}) {
+    const double t = f * first.duration;
+    otg::Input mid = parsed.input;
+    first.at_time(t, mid.current_position, mid.current_velocity, mid.current_acceleration);
+    const otg::Trajectory rest = otg::calculate(mid);
+    EXPECT_NEAR(rest.duration, first.duration - t, 1e-12) << "from t = " << t;
+  }
+}
+
+// A state from the middle of a 44-hour motion (found by the soak): both DOFs cruise, their
+// velocities collinear with the remaining displacement to 1e-12 absolute, so phase synchronization
+// applies; but DOF 1 creeps at 2e-7 m/s, and a start velocity 1e-12 off the line over 1.5e5 s misses
+// its target by 4e-8. Phase synchronization must then fall back to time synchronization, and the
+// segments themselves (not only the stored end states) must end on the targets.
+TEST(OtgProperty, PhaseSynchronizationOverALongCruiseEndsOnTarget) {
+  const scenarios::OtgParse parsed = scenarios::parse_otg_input(
+      R"({"dofs":2,"synchronization":"phase","control_interface":"position","current_position":[2139.4040484877892,-4.0035201840419505],"current_velocity":[-0.01401503456408628,-2.0999190222290602e-07],"current_acceleration":[-0,0],"target_position":[-10.339851810502761,-4.0357305517982587],"target_velocity":[0,0],"max_velocity":[0.01401503456408628,4.0765296144279404],"max_acceleration":[0.036045195111839942,18.093013205527416],"max_jerk":[1.5321247990980098,26.228515490748567]})");
+  ASSERT_TRUE(parsed.ok) << parsed.error;
+  otg::Trajectory t(2);
+  std::string reason;
+  ASSERT_FALSE(otg::is_error(otg::calculate(parsed.input, t, &reason))) << reason;
+  EXPECT_EQ(scenarios::check_trajectory(parsed.input, t), "");
+  for (std::size_t i = 0; i < 2; ++i) {
+    otg::State s = t.profiles[i].start;
+    for (std::size_t k = 0; k < t.profiles[i].count; ++k)
+      s = otg::integrate(s, t.profiles[i].segments[k].jerk, t.profiles[i].segments[k].duration);
+    EXPECT_NEAR(s.position, parsed.input.target_position[i], 1e-8 * std::max(1.0, std::abs(s.position))) << "DOF " << i;
+  }
+}
+
 TEST(OtgProperty, RestToRestMatchesClosedForm) {
   run_problems("rest-to-rest", 6, problem_count(10000), [](std::uint64_t, scenarios::Random& r) -> std::string {
     otg::Input in(1);
@@ -191,6 +251,20 @@ TEST(OtgProperty, VelocityChangeMatchesClosedForm) {
 
 // Scale invariance over the numerical range: positions scaled by sp and time by st (velocities by
 // sp/st, ...) scale every duration by st. Limits stay within [1e-3, 1e3]; durations reach hours.
+// A real velocity change of 4.3e-5 under a large acceleration limit and a small jerk (amax²/J =
+// 5e7): the snap that keeps a fed-back state on its final arc (rounding of the velocities its
+// past can have had) must not take it for rounding and finish at once.
+TEST(OtgProperty, SmallVelocityChangeIsNotSnapped) {
+  const scenarios::OtgParse parsed = scenarios::parse_otg_input(
+      R"({"dofs":1,"control_interface":"velocity","current_position":[-0.36570300926324606],"current_velocity":[-0.00025980629627817377],"current_acceleration":[0],"target_velocity":[-0.00030311960395857426],"max_velocity":[0.0010953442735273495],"max_acceleration":[568.97535382115564],"max_jerk":[0.0064610172372469516]})");
+  ASSERT_TRUE(parsed.ok) << parsed.error;
+  otg::Trajectory t(1);
+  ASSERT_FALSE(otg::is_error(otg::calculate(parsed.input, t)));
+  const double dv = std::abs(parsed.input.target_velocity[0] - parsed.input.current_velocity[0]);
+  EXPECT_NEAR(t.min_durations[0], 2 * std::sqrt(dv / parsed.input.max_jerk[0]), 1e-9);
+  EXPECT_EQ(scenarios::check_trajectory(parsed.input, t), "");
+}
+
 TEST(OtgProperty, ScaleInvarianceOverTheRange) {
   run_problems(
       "scaled", 8, problem_count(8000),
