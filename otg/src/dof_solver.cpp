@@ -1126,31 +1126,36 @@ void step1_candidates(const Profile& prefix, const State& s, double pf, double v
   }
 }
 
-// A state on the last arc of a profile (a recalculation near the end of a motion, seed criterion
-// (iv)): one arc of jerk -sign(a)·J brings a to zero and ends at the target up to the rounding the
-// state carries from its past. The families cannot take that arc: its parameters sit on their
-// boundaries, where rounding of the state puts the exact member outside (a square root of -1e-17)
-// and the nearest valid members are far slower. No profile can be faster (a reaches zero no sooner),
-// so the arc is a candidate when it ends within the rounding a past motion leaves: the velocity to
-// 1e-12 of the past's velocity scale (as the velocity interface's snap), the position to 1e-9 of
-// the positions involved (the issue allows 1e-8).
-void add_final_arc(const Profile& prefix, const State& s, double pf, double vf, const DofLimits& l,
-                   Candidates& found) {
-  const double J = l.jerk, a = s.acceleration;
-  const double t = std::abs(a) / J, j = a > 0.0 ? -J : J;
-  const State e = integrate(s, j, t);
-  if (!within_past_rounding(e.velocity - vf, s.velocity, vf, a, l)) return;
-  if (!(std::abs(e.position - pf) <= 1e-9 * std::max({1.0, std::abs(pf), std::abs(s.position)}))) return;
+// A state on the last arcs of a profile (a recalculation near the end of a motion, seed criterion
+// (iv)): often what remains is the time-optimal velocity change to the target velocity (the last
+// arc; or a plateau at the acceleration limit and the last arc), and it ends on the target up to
+// the rounding the state carries from its past. The families cannot take it: its parameters sit on
+// their boundaries, where that rounding puts the exact member just outside (a square root of
+// -1e-17, a position off by more than the remainder's own rounding), and their nearest valid
+// members are far slower (seconds instead of milliseconds). No profile can be faster than the
+// velocity change alone, so it is a candidate when it ends within the rounding a past motion
+// leaves: the velocity as the velocity interface's snap, the position to 1e-9 of the target (the
+// issue allows 1e-8) plus the rounding of the positions the change passes.
+void add_final_velocity_change(const Profile& prefix, const State& s, double pf, double vf, const DofLimits& l,
+                               Candidates& found) {
+  const VelocityChange change = velocity_change(s.velocity, s.acceleration, vf, l, true);
+  const State e = apply(s, change);
+  const double T = change.duration();
+  const double rounding =
+      4.0 * kEps * (std::abs(s.position) + std::abs(s.velocity) * T + std::abs(s.acceleration) * T * T + std::abs(pf));
+  if (!(std::abs(e.position - pf) <= 1e-9 * std::max(1.0, std::abs(pf)) + rounding)) return;
   Profile& m = found.scratch;
   m.reset(s);
-  m.push(t, j);
+  m.push(change.t1, change.j1);
+  m.push(change.t2, 0.0);
+  m.push(change.t3, change.j3);
   if (!valid_profile(m, {pf, vf, false}, l)) return;
   double duration = prefix.duration();
   for (std::size_t k = 0; k < m.count; ++k) duration += m.segments[k].duration;
   if (replaces_best(found, duration, prefix.count + m.count)) {
     found.best = prefix;
     for (std::size_t k = 0; k < m.count; ++k) found.best.push(m.segments[k].duration, m.segments[k].jerk, m.ends[k]);
-    if (found.best.count > prefix.count) found.best.snap_end({e.position, vf, 0.0});
+    if (found.best.count > prefix.count) found.best.snap_end({m.end().position, vf, 0.0});
   }
   if (found.count < Candidates::kMax) found.durations[found.count++] = duration;
 }
@@ -1417,7 +1422,7 @@ bool time_optimal_position(const State& start, double pf, double vf, const DofLi
   prefix.reset(start);
   const State s = brake(start, l, prefix, true);
   Candidates found;
-  add_final_arc(prefix, s, pf, vf, l, found);
+  add_final_velocity_change(prefix, s, pf, vf, l, found);
   const int before = found.count;
   if (closed_forms) step1_polynomial(prefix, s, pf, vf, l, found);
   // The safeguarded search (seed appendix A) when the closed forms found nothing.

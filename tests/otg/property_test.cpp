@@ -80,7 +80,7 @@ TEST(OtgProperty, RecalculationReproducesTrajectory) {
         const Family f = i % 3 == 0 ? Family::ruckig : i % 3 == 1 ? Family::book : Family::edge;
         return family_check(f, scenarios::RandomOptions::all(), po, r);
       },
-      0.00025);
+      0.0);
 }
 
 // Rest-to-rest, symmetric limits: the textbook closed form of the time-optimal duration.
@@ -157,6 +157,31 @@ TEST(OtgProperty, StateOnItsLastArcFinishesOnIt) {
     EXPECT_NEAR(t.min_durations[0], t_arc, 1e-12 * t_arc) << line;
     EXPECT_EQ(scenarios::check_trajectory(parsed.input, t), "") << line;
   }
+}
+
+// A state on the acceleration plateau before the last arc (found by the soak, from a 1702 s motion
+// whose end carries 1.6e-12 of position rounding, more than the 2 s remainder's own): the remainder
+// is the time-optimal velocity change (hold, then the last arc), not a slower family member with an
+// extra arc. And a state far from its target with the same shape, which the velocity change misses
+// by 2.6e-4 (1e-9 of its position), must not take it.
+TEST(OtgProperty, StateOnItsLastPlateauFinishesOnIt) {
+  const scenarios::OtgParse on = scenarios::parse_otg_input(
+      R"({"dofs":1,"current_position":[0.78236116745483741],"current_velocity":[-0.02461629925242903],"current_acceleration":[0.014576499310345659],"target_position":[0.76125339649842849],"target_velocity":[0],"max_velocity":[28.509833789266303],"max_acceleration":[0.014576499310345659],"max_jerk":[0.020013464327501351]})");
+  ASSERT_TRUE(on.ok) << on.error;
+  const otg::Input& in = on.input;
+  const otg::Trajectory t = otg::calculate(in);
+  const double a = in.current_acceleration[0], J = in.max_jerk[0];
+  const double hold = (in.target_velocity[0] - in.current_velocity[0] - a * std::abs(a) / (2 * J)) / a;
+  EXPECT_NEAR(t.min_durations[0], hold + std::abs(a) / J, 1e-9);
+  EXPECT_EQ(scenarios::check_trajectory(in, t), "");
+
+  const scenarios::OtgParse far = scenarios::parse_otg_input(
+      R"({"dofs":1,"current_position":[-327570.73229372717],"current_velocity":[18.314438689860253],"current_acceleration":[0.012659838270155542],"target_position":[-8.6578657301654918],"target_velocity":[92.893396282820746],"max_velocity":[92.893396282820746],"max_acceleration":[0.01265983827015554],"max_jerk":[10.976709373481508]})");
+  ASSERT_TRUE(far.ok) << far.error;
+  otg::Trajectory tf(1);
+  std::string reason;
+  ASSERT_FALSE(otg::is_error(otg::calculate(far.input, tf, &reason))) << reason;
+  EXPECT_EQ(scenarios::check_trajectory(far.input, tf), "");
 }
 
 // On the velocity limit with the target ahead at that velocity (found by the soak): the cruise is
