@@ -80,10 +80,12 @@ bool phase_synchronize(const Input& in, Trajectory& traj, bool& nothing_moves) {
     const double c = which == 0 ? dp(i) : which == 1 ? dv(i) : which == 2 ? v0(i) : which == 3 ? a0(i) : vf(i);
     dir[i] = in.enabled[i] ? c / best : 0.0;
   }
-  // Each vector must be a multiple of dir: x = λ dir. λ = x·dir; residual must vanish.
-  auto project = [&](auto&& component, double& lambda) {
+  // Each vector must be a multiple of dir: x = λ dir. λ = x·dir; residual must vanish to the
+  // rounding of the vector's components, or of the positions it is the difference of (a state fed
+  // back cycle after cycle on a line far from the origin drifts off it by eps·|p| per cycle).
+  auto project = [&](auto&& component, double& lambda, double rounding_scale = 0.0) {
     lambda = 0.0;
-    double scale = 0.0;
+    double scale = rounding_scale;
     for (std::size_t i = 0; i < n; ++i) {
       if (!in.enabled[i]) continue;
       lambda += component(i) * dir[i];
@@ -104,7 +106,12 @@ bool phase_synchronize(const Input& in, Trajectory& traj, bool& nothing_moves) {
     if (!safe_state(v, a, l, velocity_interface)) return false;
   }
   double s_dp = 0, s_v0 = 0, s_a0 = 0, s_vf = 0;
-  if (!project(dp, s_dp) || !project(v0, s_v0) || !project(a0, s_a0) || !project(vf, s_vf)) return false;
+  double position_scale = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (in.enabled[i] && !velocity_interface)
+      position_scale = std::max({position_scale, std::abs(in.current_position[i]), std::abs(in.target_position[i])});
+  }
+  if (!project(dp, s_dp, position_scale) || !project(v0, s_v0) || !project(a0, s_a0) || !project(vf, s_vf)) return false;
 
   DofLimits line{INFINITY, -INFINITY, INFINITY, -INFINITY, INFINITY};
   for (std::size_t i = 0; i < n; ++i) {

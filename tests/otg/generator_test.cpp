@@ -161,13 +161,17 @@ TEST(OtgGenerator, RecalculationEveryCycleDoesNotDrift) {
           first.at_time(k * dt, p, v, a);
           for (std::size_t d = 0; d < in.dofs(); ++d) {
             if (!in.enabled[d] || !close(first.min_durations[d], first.duration, 1e-9)) continue;
-            // What the floor δt of the finish instant moves: p by V·δt, v by A·δt, a by J·δt.
+            // What the floor δt of the finish instant moves: p by V·δt, v by A·δt, a by J·δt. Plus
+            // the representation of the instant itself: k·dt is known to eps·t, and each cycle's
+            // remaining duration adds its own rounding, a random walk of about sqrt(200)·eps·t
+            // over the cycles (for motions of years more than the floor: 1e-6 s at 1e8 s).
+            const double delta = t_floor + 64 * std::numeric_limits<double>::epsilon() * (k * dt);
             const double V = std::max(in.max_velocity[d], -in.min_velocity_of(d));
             const double A = std::max(in.max_acceleration[d], -in.min_acceleration_of(d));
             const double J = in.max_jerk[d];
-            if (std::abs(in.current_position[d] - p[d]) > 1e-9 * std::max(1.0, std::abs(p[d])) + V * t_floor ||
-                std::abs(in.current_velocity[d] - v[d]) > 1e-9 * std::max(1.0, std::abs(v[d])) + A * t_floor ||
-                std::abs(in.current_acceleration[d] - a[d]) > 1e-9 * std::max(1.0, std::abs(a[d])) + J * t_floor) {
+            if (std::abs(in.current_position[d] - p[d]) > 1e-9 * std::max(1.0, std::abs(p[d])) + V * delta ||
+                std::abs(in.current_velocity[d] - v[d]) > 1e-9 * std::max(1.0, std::abs(v[d])) + A * delta ||
+                std::abs(in.current_acceleration[d] - a[d]) > 1e-9 * std::max(1.0, std::abs(a[d])) + J * delta) {
               return scenarios::failure_line(
                   original,
                   "DOF " + std::to_string(d) +
@@ -178,7 +182,7 @@ TEST(OtgGenerator, RecalculationEveryCycleDoesNotDrift) {
         }
         return {};
       },
-      0.005);
+      0.0);
 }
 
 // Runs the generator from `in`; at cycle `switch_cycle` replaces the target (and/or limits) by
@@ -200,6 +204,13 @@ std::string run_with_switch(const otg::Input& start, const otg::Input& next, dou
       s.current_position = in.current_position;
       s.current_velocity = in.current_velocity;
       s.current_acceleration = in.current_acceleration;
+      // A DOF disabled before the switch keeps its acceleration: over the cycles of days of a slow
+      // motion it drifts to 1e15 m and more, and enabled by the switch it would have to come back
+      // from there. That is 12 orders beyond the range (positions 1e-3..1e3), where doubles
+      // no longer resolve the accuracy asked for; such a switch is not part of the test.
+      for (std::size_t d = 0; d < s.dofs(); ++d) {
+        if (std::abs(s.current_position[d]) > 1e9 || std::abs(s.current_velocity[d]) > 1e6) return {};
+      }
       in = s;
       switched = true;
     }
