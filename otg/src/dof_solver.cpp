@@ -402,8 +402,11 @@ bool valid_profile(const Profile& p, const Target& target, const DofLimits& l, b
   if (std::abs(s.acceleration) > 1e-10) return false;
   if (std::abs(s.velocity - target.velocity) > 1e-8 * std::max(1.0, std::abs(target.velocity))) return false;
   if (target.check_position || on_target) {
+    // And never beyond the 1e-8 of the target itself plus the rounding of the magnitudes
+    // passed: a long motion's span (1e-11 of 5e5 m) would otherwise admit a member 2e-6 off.
     const double miss = std::abs(s.position - target.position);
-    const bool hit = !(miss > 1e-8 * std::max(1.0, magnitude) || miss > 1e-11 * span + 1e-12 * magnitude + 1e-300);
+    const bool hit = !(miss > 1e-8 * std::max(1.0, magnitude) || miss > 1e-11 * span + 1e-12 * magnitude + 1e-300 ||
+                       miss > 1e-8 * std::max(1.0, std::abs(target.position)) + 8.0 * kEps * (span + magnitude));
     if (on_target) {
       *on_target = hit;
     } else if (!hit) {
@@ -496,6 +499,19 @@ void snap_tail(Profile& p, double vf) {
 // Variant B: bring a state that is, or will unavoidably be, outside the limits back inside, as fast
 // as the jerk allows. Appends at most two segments; returns the state afterwards.
 
+// Appends a hold of the acceleration of `q` for t2 (> 0) that is meant to end at velocity v_end and
+// returns the state after it. The end velocity is kept exactly when the integrated one agrees to the
+// rounding of the swing behind it: a brake from an acceleration far outside its limits at a small
+// jerk passes velocities of 1e5 while the hold is meant to end next to a limit of 1e-2, where an
+// error of 1e-9 from those magnitudes would already break the limit.
+State push_hold(Profile& p, const State& q, double t2, double v_end) {
+  State e = integrate(q, 0.0, t2);
+  const double scale = std::abs(q.velocity) + std::abs(q.acceleration * t2) + std::abs(v_end);
+  if (t2 > 0.0 && std::abs(e.velocity - v_end) <= 1e-12 * scale) e.velocity = v_end;
+  p.push(t2, 0.0, e);
+  return e;
+}
+
 State brake(const State& s0, const DofLimits& l, Profile& p, bool velocity_limits) {
   const double J = l.jerk;
   const double v = s0.velocity, a = s0.acceleration;
@@ -518,8 +534,8 @@ State brake(const State& s0, const DofLimits& l, Profile& p, bool velocity_limit
       const double hold_to_vmin = (vq - m.vmin) / -m.amin - (-m.amin) / (2.0 * J);
       p.push(std::max(t_to_amin, 0.0), -d * J);
       const double t2 = std::max(0.0, std::min(hold_to_vmax, hold_to_vmin));
-      p.push(t2, 0.0);
-      return integrate(q, 0.0, t2);
+      const double v_end = hold_to_vmax <= hold_to_vmin ? m.vmax : m.vmin + m.amin * m.amin / (2.0 * J);
+      return push_hold(p, q, t2, d * v_end);
     }
     p.push(std::max(t1, 0.0), -d * J);
     return integrate(s, -d * J, std::max(t1, 0.0));
@@ -539,8 +555,8 @@ State brake(const State& s0, const DofLimits& l, Profile& p, bool velocity_limit
       const double hold_to_vmin = (m.vmin - vq) / m.amax;
       const double hold_to_vmax = (m.vmax - vq) / m.amax - m.amax / (2.0 * J);
       const double t2 = std::max(0.0, std::min(hold_to_vmin, hold_to_vmax));
-      p.push(t2, 0.0);
-      return integrate(q, 0.0, t2);
+      const double v_end = hold_to_vmin <= hold_to_vmax ? m.vmin : m.vmax - m.amax * m.amax / (2.0 * J);
+      return push_hold(p, q, t2, d * v_end);
     }
     return q;
   };

@@ -184,6 +184,25 @@ TEST(OtgProperty, StateOnItsLastPlateauFinishesOnIt) {
   EXPECT_EQ(scenarios::check_trajectory(far.input, tf), "");
 }
 
+// Found by the soak. (1) A Variant B start 1100 times beyond its acceleration limit at a small
+// jerk: the brake swings the velocity through 5e4 m/s and must end its hold exactly where the next
+// arc lands on a velocity limit of 0.01 (the rounding of those magnitudes, 3e-9, broke the limit and
+// left no valid profile). (2) A motion of 7700 s through 5e5 m of span whose exact optimum has a
+// cruise of 9e-8 s at the velocity limit: a member without it ends 2e-6 off the target, within
+// 1e-11 of the span but not within the issue's 1e-8 of the target, and must not be taken.
+TEST(OtgProperty, LongMotionsStayOnTarget) {
+  for (const char* line : {
+           R"({"dofs":1,"current_position":[3.266023685811974],"current_velocity":[-0.20247898439523343],"current_acceleration":[-41.338949877363504],"target_position":[2.2294525139449402],"target_velocity":[0.010448907756703414],"max_velocity":[0.010448907756703414],"max_acceleration":[0.037188652621137762],"max_jerk":[0.017654281266849113]})",
+           R"({"dofs":1,"current_position":[1831.4246440940644],"current_velocity":[22.96970818034551],"current_acceleration":[-0.012271659032617427],"target_position":[2.0821487296727303],"target_velocity":[23.92708873300597],"max_velocity":[23.92708873300597],"max_acceleration":[0.012271659032617427],"max_jerk":[67.58539121385755]})"}) {
+    const scenarios::OtgParse parsed = scenarios::parse_otg_input(line);
+    ASSERT_TRUE(parsed.ok) << parsed.error;
+    otg::Trajectory t(1);
+    std::string reason;
+    ASSERT_FALSE(otg::is_error(otg::calculate(parsed.input, t, &reason))) << reason << "\n" << line;
+    EXPECT_EQ(scenarios::check_trajectory(parsed.input, t), "") << line;
+  }
+}
+
 // On the velocity limit with the target ahead at that velocity (found by the soak): the cruise is
 // the optimum, and a velocity dip of 1e-5 s (its position loss below rounding) is equally fast. The
 // dip must not be chosen: from its own states its arcs hang on the square root of a velocity
