@@ -111,7 +111,8 @@ bool phase_synchronize(const Input& in, Trajectory& traj, bool& nothing_moves) {
     if (in.enabled[i] && !velocity_interface)
       position_scale = std::max({position_scale, std::abs(in.current_position[i]), std::abs(in.target_position[i])});
   }
-  if (!project(dp, s_dp, position_scale) || !project(v0, s_v0) || !project(a0, s_a0) || !project(vf, s_vf)) return false;
+  if (!project(dp, s_dp, position_scale) || !project(v0, s_v0) || !project(a0, s_a0) || !project(vf, s_vf))
+    return false;
 
   DofLimits line{INFINITY, -INFINITY, INFINITY, -INFINITY, INFINITY};
   for (std::size_t i = 0; i < n; ++i) {

@@ -94,8 +94,7 @@ std::string check_problem(const otg::Input& in, Random& random, const PropertyOp
           // duration check above admitted.
           const double V = std::max(in.max_velocity[i], -in.min_velocity_of(i));
           const double A = std::max(in.max_acceleration[i], -in.min_acceleration_of(i));
-          const double dt =
-              4 * std::numeric_limits<double>::epsilon() * (t + tau) + std::abs(rest.duration + t - T);
+          const double dt = 4 * std::numeric_limits<double>::epsilon() * (t + tau) + std::abs(rest.duration + t - T);
           if (std::abs(p1[i] - p0[i]) > tol * std::max(1.0, std::abs(p0[i])) + V * dt ||
               std::abs(v1[i] - v0[i]) > tol * std::max(1.0, std::abs(v0[i])) + A * dt ||
               std::abs(a1[i] - a0[i]) > tol * std::max(1.0, std::abs(a0[i])) + in.max_jerk[i] * dt) {

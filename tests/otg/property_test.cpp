@@ -144,10 +144,11 @@ TEST(OtgProperty, VelocityReversalNextToTheSingleArcTail) {
 // The families' exact members are just outside them there, and their nearest valid members take
 // seconds (4.4 s, 7.4 s, 124 s instead of milliseconds); the minimum must be the arc.
 TEST(OtgProperty, StateOnItsLastArcFinishesOnIt) {
-  for (const char* line : {
-           R"({"dofs":1,"current_position":[0.40378084981948703],"current_velocity":[0.62770086368962819],"current_acceleration":[-0.00083865991997922329],"target_position":[0.40429671056687394],"target_velocity":[0.62770051907333213],"max_velocity":[9.9697648544714941],"max_acceleration":[7.9677087109797045],"max_jerk":[1.0204834659454529]})",
-           R"({"dofs":1,"current_position":[-10.474321246629074],"current_velocity":[-504.21925957527105],"current_acceleration":[-1.1127625676403454],"target_position":[-11.927103303930494],"target_velocity":[-504.22086264579565],"max_velocity":[574.27889588619871],"max_acceleration":[362.80536158265522],"max_jerk":[386.20900109777676]})",
-           R"({"dofs":1,"current_position":[4.4024501610946061],"current_velocity":[12.199143063961717],"current_acceleration":[0.00063816446660958093],"target_position":[4.6969246458252059],"target_velocity":[12.199150766268035],"max_velocity":[12.199150766268035],"max_acceleration":[0.6504988031001806],"max_jerk":[0.026437139063239103]})"}) {
+  for (
+      const char* line :
+      {R"({"dofs":1,"current_position":[0.40378084981948703],"current_velocity":[0.62770086368962819],"current_acceleration":[-0.00083865991997922329],"target_position":[0.40429671056687394],"target_velocity":[0.62770051907333213],"max_velocity":[9.9697648544714941],"max_acceleration":[7.9677087109797045],"max_jerk":[1.0204834659454529]})",
+       R"({"dofs":1,"current_position":[-10.474321246629074],"current_velocity":[-504.21925957527105],"current_acceleration":[-1.1127625676403454],"target_position":[-11.927103303930494],"target_velocity":[-504.22086264579565],"max_velocity":[574.27889588619871],"max_acceleration":[362.80536158265522],"max_jerk":[386.20900109777676]})",
+       R"({"dofs":1,"current_position":[4.4024501610946061],"current_velocity":[12.199143063961717],"current_acceleration":[0.00063816446660958093],"target_position":[4.6969246458252059],"target_velocity":[12.199150766268035],"max_velocity":[12.199150766268035],"max_acceleration":[0.6504988031001806],"max_jerk":[0.026437139063239103]})"}) {
     const scenarios::OtgParse parsed = scenarios::parse_otg_input(line);
     ASSERT_TRUE(parsed.ok) << parsed.error;
     otg::Trajectory t(1);
@@ -191,9 +192,10 @@ TEST(OtgProperty, StateOnItsLastPlateauFinishesOnIt) {
 // cruise of 9e-8 s at the velocity limit: a member without it ends 2e-6 off the target, within
 // 1e-11 of the span but not within the issue's 1e-8 of the target, and must not be taken.
 TEST(OtgProperty, LongMotionsStayOnTarget) {
-  for (const char* line : {
-           R"({"dofs":1,"current_position":[3.266023685811974],"current_velocity":[-0.20247898439523343],"current_acceleration":[-41.338949877363504],"target_position":[2.2294525139449402],"target_velocity":[0.010448907756703414],"max_velocity":[0.010448907756703414],"max_acceleration":[0.037188652621137762],"max_jerk":[0.017654281266849113]})",
-           R"({"dofs":1,"current_position":[1831.4246440940644],"current_velocity":[22.96970818034551],"current_acceleration":[-0.012271659032617427],"target_position":[2.0821487296727303],"target_velocity":[23.92708873300597],"max_velocity":[23.92708873300597],"max_acceleration":[0.012271659032617427],"max_jerk":[67.58539121385755]})"}) {
+  for (
+      const char* line :
+      {R"({"dofs":1,"current_position":[3.266023685811974],"current_velocity":[-0.20247898439523343],"current_acceleration":[-41.338949877363504],"target_position":[2.2294525139449402],"target_velocity":[0.010448907756703414],"max_velocity":[0.010448907756703414],"max_acceleration":[0.037188652621137762],"max_jerk":[0.017654281266849113]})",
+       R"({"dofs":1,"current_position":[1831.4246440940644],"current_velocity":[22.96970818034551],"current_acceleration":[-0.012271659032617427],"target_position":[2.0821487296727303],"target_velocity":[23.92708873300597],"max_velocity":[23.92708873300597],"max_acceleration":[0.012271659032617427],"max_jerk":[67.58539121385755]})"}) {
     const scenarios::OtgParse parsed = scenarios::parse_otg_input(line);
     ASSERT_TRUE(parsed.ok) << parsed.error;
     otg::Trajectory t(1);
