@@ -30,6 +30,32 @@ std::string family_check(Family family, const scenarios::RandomOptions& options,
   return failure.empty() ? failure : scenarios::failure_line(in, failure);
 }
 
+// A problem given as a JSON line, calculated; `ok` is false (and the test has failed, naming the
+// line) when it does not parse or calculate.
+struct Solved {
+  otg::Input input;
+  otg::Trajectory trajectory;
+  bool ok = false;
+};
+
+Solved solve_line(const char* line) {
+  Solved r;
+  const scenarios::OtgParse parsed = scenarios::parse_otg_input(line);
+  if (!parsed.ok) {
+    ADD_FAILURE() << parsed.error << "\n" << line;
+    return r;
+  }
+  r.input = parsed.input;
+  r.trajectory = otg::Trajectory(r.input.dofs());
+  std::string reason;
+  if (otg::is_error(otg::calculate(r.input, r.trajectory, &reason))) {
+    ADD_FAILURE() << reason << "\n" << line;
+    return r;
+  }
+  r.ok = true;
+  return r;
+}
+
 TEST(OtgProperty, RuckigFamilyAllOptions) {
   run_problems(
       "ruckig/all", 1, problem_count(30000),
@@ -130,12 +156,10 @@ TEST(OtgProperty, VelocityReversalNextToTheSingleArcTail) {
   for (
       const char* line :
       {R"({"dofs": 5, "synchronization": "time", "control_interface": "position", "current_position": [-1.6140225981395349, 2.802394215714202, 3.4849447371038944, 1.6613649738023561, -0.041765814823984206], "current_velocity": [7.747822660998917, 0.037869305852603036, -2.607443380606184, 0.5836345452357098, 1.5102176530107125], "current_acceleration": [0, -0.04555752967670757, 0, 0, 95.96440625804506], "target_position": [-1.615314044880658, -33.29666386141048, -20.335482235622692, 1.838686205972294, -0.041765814823984206], "target_velocity": [-7.747822660998917, 0.0773460297845091, -1.1587847857238558, -0.2811148333374978, 0], "max_velocity": [7.747822660998917, 0.0773460297845091, 4.309801311371325, 0.5836345452357098, 2.7092797241045043], "max_acceleration": [8.587537476947874, 0.02108344676877341, 5.446746130566172, 0.01081557759761155, 95.96440625804506], "max_jerk": [0.013428860780862547, 8.540676100050746, 0.11947724567212571, 0.07630675395288895, 0.2456696613929626], "min_velocity": [-17.58503369464015, -0.06846952224460061, -2.607443380606184, -0.5772999339949888, -0.7892827004129102], "min_acceleration": [-21.061865723688246, -0.04555752967670757, -4.440291750115095, -0.021806385688703266, -264.19199266048724], "enabled": [true, true, true, true, false]})", R"({"dofs": 5, "synchronization": "time", "control_interface": "position", "current_position": [-2.8532399779313167, 4.700003177786773, 2.4220031009744627, -4.289001628995957, 1.8362103428250574], "current_velocity": [0, 3.295500756245466, -0.042112064136088694, 0.10216782197675355, 95.43556994647805], "current_acceleration": [0, -0.7553603018933426, 0.08344488759179287, 0, 0], "target_position": [-10.719588313320354, 4.705252614605106, 1.6435071343410836, -4.289001628995957, 1.83607359724251], "target_velocity": [0, 3.2521115513188343, -0.015794410540486938, 0, -95.43556994647805], "max_velocity": [1.8748902847705164, 6.056868952858374, 0.015794410540486938, 0.10216782197675355, 95.43556994647805], "max_acceleration": [0.037234306281452044, 0.34049107804858575, 0.08344488759179287, 86.22513013181015, 76.48565323083692], "max_jerk": [0.24753948691409305, 12.722386343228287, 25.26090152579349, 27.92229374241729, 17.734932929877385], "min_velocity": [-2.2284775898447102, -11.165747947974802, -0.042112064136088694, -0.054848156464789716, -179.41732422263243], "min_acceleration": [-0.0744571074725061, -0.7553603018933426, -0.15222006136887553, -126.25151209807902, -14.444982322585446], "enabled": [false, true, false, true, true]})"}) {
-    const scenarios::OtgParse parsed = scenarios::parse_otg_input(line);
-    ASSERT_TRUE(parsed.ok) << parsed.error;
-    otg::Trajectory t(parsed.input.dofs());
-    std::string reason;
-    ASSERT_FALSE(otg::is_error(otg::calculate(parsed.input, t, &reason))) << reason << "\n" << line;
-    EXPECT_EQ(scenarios::check_trajectory(parsed.input, t), "") << line;
+    const Solved r = solve_line(line);
+    if (r.ok) {
+      EXPECT_EQ(scenarios::check_trajectory(r.input, r.trajectory), "") << line;
+    }
   }
 }
 
@@ -149,14 +173,11 @@ TEST(OtgProperty, StateOnItsLastArcFinishesOnIt) {
       {R"({"dofs":1,"current_position":[0.40378084981948703],"current_velocity":[0.62770086368962819],"current_acceleration":[-0.00083865991997922329],"target_position":[0.40429671056687394],"target_velocity":[0.62770051907333213],"max_velocity":[9.9697648544714941],"max_acceleration":[7.9677087109797045],"max_jerk":[1.0204834659454529]})",
        R"({"dofs":1,"current_position":[-10.474321246629074],"current_velocity":[-504.21925957527105],"current_acceleration":[-1.1127625676403454],"target_position":[-11.927103303930494],"target_velocity":[-504.22086264579565],"max_velocity":[574.27889588619871],"max_acceleration":[362.80536158265522],"max_jerk":[386.20900109777676]})",
        R"({"dofs":1,"current_position":[4.4024501610946061],"current_velocity":[12.199143063961717],"current_acceleration":[0.00063816446660958093],"target_position":[4.6969246458252059],"target_velocity":[12.199150766268035],"max_velocity":[12.199150766268035],"max_acceleration":[0.6504988031001806],"max_jerk":[0.026437139063239103]})"}) {
-    const scenarios::OtgParse parsed = scenarios::parse_otg_input(line);
-    ASSERT_TRUE(parsed.ok) << parsed.error;
-    otg::Trajectory t(1);
-    std::string reason;
-    ASSERT_FALSE(otg::is_error(otg::calculate(parsed.input, t, &reason))) << reason << "\n" << line;
-    const double t_arc = std::abs(parsed.input.current_acceleration[0]) / parsed.input.max_jerk[0];
-    EXPECT_NEAR(t.min_durations[0], t_arc, 1e-12 * t_arc) << line;
-    EXPECT_EQ(scenarios::check_trajectory(parsed.input, t), "") << line;
+    const Solved r = solve_line(line);
+    if (!r.ok) continue;
+    const double t_arc = std::abs(r.input.current_acceleration[0]) / r.input.max_jerk[0];
+    EXPECT_NEAR(r.trajectory.min_durations[0], t_arc, 1e-12 * t_arc) << line;
+    EXPECT_EQ(scenarios::check_trajectory(r.input, r.trajectory), "") << line;
   }
 }
 
@@ -196,12 +217,10 @@ TEST(OtgProperty, LongMotionsStayOnTarget) {
       const char* line :
       {R"({"dofs":1,"current_position":[3.266023685811974],"current_velocity":[-0.20247898439523343],"current_acceleration":[-41.338949877363504],"target_position":[2.2294525139449402],"target_velocity":[0.010448907756703414],"max_velocity":[0.010448907756703414],"max_acceleration":[0.037188652621137762],"max_jerk":[0.017654281266849113]})",
        R"({"dofs":1,"current_position":[1831.4246440940644],"current_velocity":[22.96970818034551],"current_acceleration":[-0.012271659032617427],"target_position":[2.0821487296727303],"target_velocity":[23.92708873300597],"max_velocity":[23.92708873300597],"max_acceleration":[0.012271659032617427],"max_jerk":[67.58539121385755]})"}) {
-    const scenarios::OtgParse parsed = scenarios::parse_otg_input(line);
-    ASSERT_TRUE(parsed.ok) << parsed.error;
-    otg::Trajectory t(1);
-    std::string reason;
-    ASSERT_FALSE(otg::is_error(otg::calculate(parsed.input, t, &reason))) << reason << "\n" << line;
-    EXPECT_EQ(scenarios::check_trajectory(parsed.input, t), "") << line;
+    const Solved r = solve_line(line);
+    if (r.ok) {
+      EXPECT_EQ(scenarios::check_trajectory(r.input, r.trajectory), "") << line;
+    }
   }
 }
 
