@@ -729,10 +729,8 @@ bool family_vel(const Step1Context& c, Profile& out) {
 // the member in original coordinates; kept when the part after the brake is valid.
 // The member is validated where it was built (mirroring negates, which is exact), and the profile in
 // original coordinates is assembled only when it is the fastest so far.
-void add_candidate(const Profile& prefix, const Profile& member, double d, const Target& target,
-                   const DofLimits& limits, Candidates& found) {
-  if (!valid_profile(member, {d * target.position, d * target.velocity, target.check_position}, mirrored(limits, d)))
-    return;
+// Records a validated member (built in coordinates mirrored by d, after `prefix`) as a candidate.
+void record_candidate(const Profile& prefix, const Profile& member, double d, Candidates& found) {
   double duration = prefix.duration();  // summed in the order Profile::duration() sums
   for (std::size_t k = 0; k < member.count; ++k) duration += member.segments[k].duration;
   if (replaces_best(found, duration, prefix.count + member.count)) {
@@ -740,6 +738,25 @@ void add_candidate(const Profile& prefix, const Profile& member, double d, const
     append_mirrored(found.best, member, d);
   }
   if (found.count < Candidates::kMax) found.durations[found.count++] = duration;
+}
+
+void add_candidate(const Profile& prefix, const Profile& member, double d, const Target& target,
+                   const DofLimits& limits, Candidates& found) {
+  if (!valid_profile(member, {d * target.position, d * target.velocity, target.check_position}, mirrored(limits, d)))
+    return;
+  record_candidate(prefix, member, d, found);
+}
+
+// Builds the member at x, adds it as a candidate when valid; true when added.
+template <class Family>
+bool add_member(const Step1Context& c, double d, const Profile& prefix, Family&& family, double x, const Target& target,
+                const DofLimits& limits, Candidates& found) {
+  Profile& m = found.scratch;
+  m.reset(c.s);
+  if (std::isnan(family(x, &m))) return false;
+  const int before = found.count;
+  add_candidate(prefix, m, d, target, limits, found);
+  return found.count > before;
 }
 
 // Family NONE parametrized by the tail's bottom acceleration u instead of t1. Near the single-arc
@@ -787,12 +804,7 @@ bool polish_tail(const Step1Context& c, double u0, G&& g, Build&& build, double 
     u0 = u1, f0 = f1, u1 = u2, f1 = g(u1);
     if (u1 == u0) break;
   }
-  Profile m;
-  m.reset(c.s);
-  if (std::isnan(build(u1, &m))) return false;
-  const int before = found.count;
-  add_candidate(prefix, m, d, target, limits, found);
-  return found.count > before;
+  return add_member(c, d, prefix, build, u1, target, limits, found);
 }
 
 // The tail's bottom acceleration u from (v, a), or NaN.
@@ -902,18 +914,6 @@ Polished polish_root(G&& g, double x0, double lo, double hi) {
     x = next;
   }
   return {x_best, f_best};
-}
-
-// Builds the member at x, adds it as a candidate when valid; true when added.
-template <class Family>
-bool add_member(const Step1Context& c, double d, const Profile& prefix, Family&& family, double x, const Target& target,
-                const DofLimits& limits, Candidates& found) {
-  Profile& m = found.scratch;
-  m.reset(c.s);
-  if (std::isnan(family(x, &m))) return false;
-  const int before = found.count;
-  add_candidate(prefix, m, d, target, limits, found);
-  return found.count > before;
 }
 
 // A state on a profile's last arcs (a recalculation near the end of a motion) carries rounding that
@@ -1166,14 +1166,9 @@ void add_final_velocity_change(const Profile& prefix, const State& s, double pf,
   m.push(change.t2, 0.0);
   m.push(change.t3, change.j3);
   if (!valid_profile(m, {pf, vf, false}, l)) return;
-  double duration = prefix.duration();
-  for (std::size_t k = 0; k < m.count; ++k) duration += m.segments[k].duration;
-  if (replaces_best(found, duration, prefix.count + m.count)) {
-    found.best = prefix;
-    for (std::size_t k = 0; k < m.count; ++k) found.best.push(m.segments[k].duration, m.segments[k].jerk, m.ends[k]);
-    if (found.best.count > prefix.count) found.best.snap_end({m.end().position, vf, 0.0});
-  }
-  if (found.count < Candidates::kMax) found.durations[found.count++] = duration;
+  // Validated as integrated; kept ending exactly at the target velocity.
+  if (m.count > 0) m.snap_end({m.end().position, vf, 0.0});
+  record_candidate(prefix, m, 1.0, found);
 }
 
 // Sorted distinct durations of the candidates (near-equal ones merged).
