@@ -892,14 +892,20 @@ Domain none_domain(const Step1Context& c) {
 // coefficients carry rounding (and, for NONE, come from the product of both branches), the residual
 // does not.
 // A polished parameter and the residual there (NaN when the family is undefined at the start).
+// A start whose residual is within `exact` (the rounding of the end position) is kept as it is.
 struct Polished {
   double x, f;
 };
 
+// The rounding of a member's end position relative to the target: that of the positions themselves.
+double end_rounding(const Step1Context& c) {
+  return 2.0 * kEps * (std::abs(c.pf) + std::abs(c.s.position));
+}
+
 template <class G>
-Polished polish_root(G&& g, double x0, double lo, double hi) {
+Polished polish_root(G&& g, double x0, double lo, double hi, double exact) {
   double x_best = x0, f_best = g(x0);
-  if (std::isnan(f_best) || f_best == 0.0) return {x0, f_best};
+  if (std::isnan(f_best) || std::abs(f_best) <= exact) return {x0, f_best};
   const double width = std::max(hi - lo, 1e-300);
   double x_prev = x0, f_prev = f_best;
   double x = std::clamp(x0 + (x0 < 0.5 * (lo + hi) ? 1.0 : -1.0) * 1e-9 * width, lo, hi);
@@ -919,11 +925,16 @@ Polished polish_root(G&& g, double x0, double lo, double hi) {
 // A state on a profile's last arcs (a recalculation near the end of a motion) carries rounding that
 // can put the exact member just outside the family (a duration of -1e-10): the members on the
 // family's boundaries are candidates when they end next to the target (validation decides).
+// With `ends` (the fitted end-position residuals at lo and hi and their rounding), the ends that are
+// clearly off the target are not built.
 template <class Family>
 void add_boundary_members(const Step1Context& c, double d, const Profile& prefix, Family&& family, double lo, double hi,
-                          const Target& target, const DofLimits& limits, Candidates& found) {
+                          const Target& target, const DofLimits& limits, Candidates& found,
+                          const double* ends = nullptr) {
   const double near = 1e-7 * (1.0 + std::abs(c.pf) + std::abs(c.s.position));
-  for (double x : {lo, hi}) {
+  for (int k = 0; k < 2; ++k) {
+    const double x = k == 0 ? lo : hi;
+    if (ends && std::abs(ends[k]) > 2.0 * near + ends[2]) continue;
     const double f = family(x, nullptr);
     if (std::abs(f) <= near) add_member(c, d, prefix, family, x, target, limits, found);
     if (hi == lo) break;
@@ -933,16 +944,19 @@ void add_boundary_members(const Step1Context& c, double d, const Profile& prefix
 // The parameters x in [lo, hi] where `raw` (the family's end-position residual continued beyond
 // its validity, a polynomial of `degree` in x) vanishes; the interval is widened by rounding so
 // that roots on the family's boundaries are kept. Into roots[], ascending; returns the count.
+// With `ends` given, the fitted residuals at lo and hi go there (see fit_polynomial), all zero when
+// the interval is a point.
 template <class Raw>
-int polynomial_roots(Raw&& raw, int degree, double lo, double hi, double* roots) {
+int polynomial_roots(Raw&& raw, int degree, double lo, double hi, double* roots, double* ends = nullptr) {
   if (!(hi >= lo)) return 0;
   const double mid = 0.5 * (lo + hi), half = 0.5 * (hi - lo);
   if (half <= 1e-300 * std::max(1.0, std::abs(mid))) {
+    if (ends) ends[0] = ends[1] = ends[2] = 0.0;  // nothing known: the ends are built
     roots[0] = mid;
     return 1;
   }
   Poly p;
-  if (!fit_polynomial([&](double xi) { return raw(mid + half * xi); }, degree, p)) return 0;
+  if (!fit_polynomial([&](double xi) { return raw(mid + half * xi); }, degree, p, ends)) return 0;
   // To 1e-12 of the interval: the family's residual polishes the rest.
   const int n = real_roots(p, -1.0 - 1e-9, 1.0 + 1e-9, roots, Poly::kMaxDegree, 1e-12);
   for (int k = 0; k < n; ++k) roots[k] = std::clamp(mid + half * roots[k], lo, hi);
@@ -954,11 +968,13 @@ template <class Raw, class Family>
 void solve_polynomial(const Step1Context& c, double d, const Profile& prefix, Raw&& raw, int degree, double lo,
                       double hi, Family&& family, const Target& target, const DofLimits& limits, Candidates& found) {
   double roots[Poly::kMaxDegree];
-  const int n = polynomial_roots(raw, degree, lo, hi, roots);
+  double ends[3];
+  const bool fitted_ends = hi >= lo;
+  const int n = polynomial_roots(raw, degree, lo, hi, roots, ends);
   auto g = [&](double x) { return family(x, nullptr); };
   for (int r = 0; r < n; ++r)
-    add_member(c, d, prefix, family, polish_root(g, roots[r], lo, hi).x, target, limits, found);
-  add_boundary_members(c, d, prefix, family, lo, hi, target, limits, found);
+    add_member(c, d, prefix, family, polish_root(g, roots[r], lo, hi, end_rounding(c)).x, target, limits, found);
+  add_boundary_members(c, d, prefix, family, lo, hi, target, limits, found, fitted_ends ? ends : nullptr);
 }
 
 void step1_polynomial(const Profile& prefix, const State& s, double pf, double vf, const DofLimits& l,
@@ -1036,7 +1052,7 @@ void step1_polynomial(const Profile& prefix, const State& s, double pf, double v
           if (s0 != 0.0 && std::abs(e.A + sign * s0 * e.B) > std::abs(e.A - sign * s0 * e.B)) continue;
           if (s0 == 0.0 && sign < 0.0) continue;
           auto family = [&](double u, Profile* out) { return family_none_u(c, u, sign, out); };
-          const Polished in_u = polish_root([&](double x) { return family(x, nullptr); }, u0, u_lowest, 0.0);
+          const Polished in_u = polish_root([&](double x) { return family(x, nullptr); }, u0, u_lowest, 0.0, end_rounding(c));
           if (std::isnan(in_u.f)) continue;
           const double u = in_u.x, f_u = std::abs(in_u.f);
           // Next to a1 = 0 the residual is not smooth in u: unless u resolved the end to rounding,
@@ -1045,7 +1061,7 @@ void step1_polynomial(const Profile& prefix, const State& s, double pf, double v
           auto in_t1 = [&](double t, Profile* out) { return family_none(c, t, out); };
           double t = kNaN, f_t = kNaN;
           if (!(f_u <= 1e-14 * (1.0 + std::abs(c.pf) + std::abs(c.s.position))) && t1_0 >= 0.0) {
-            const Polished p = polish_root([&](double x) { return in_t1(x, nullptr); }, t1_0, 0.0, t1_max);
+            const Polished p = polish_root([&](double x) { return in_t1(x, nullptr); }, t1_0, 0.0, t1_max, end_rounding(c));
             t = p.x;
             f_t = std::abs(p.f);
           }

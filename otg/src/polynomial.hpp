@@ -110,9 +110,10 @@ inline const ChebyshevTables& chebyshev_tables() {
 /// degree) is, from its values at the Chebyshev nodes, into p (coefficients of ξ^k); false (p unset)
 /// when it provably has no root in [-1, 1]: in the Chebyshev basis (|T_j| <= 1 there) its constant
 /// coefficient outweighs all others. Callers map their interval onto ξ, which keeps the
-/// coefficients well conditioned.
+/// coefficients well conditioned. With `ends` given, the fitted values at ξ = -1 and +1 and the
+/// rounding they carry go there (ends[0], ends[1], ends[2]), whether or not a root is possible.
 template <class F>
-bool fit_polynomial(F&& f, int degree, Poly& p) {
+bool fit_polynomial(F&& f, int degree, Poly& p, double* ends = nullptr) {
   const poly_detail::ChebyshevTables& tab = poly_detail::chebyshev_tables();
   const int n = degree + 1;
   const auto& T = tab.T[n];
@@ -125,6 +126,17 @@ bool fit_polynomial(F&& f, int degree, Poly& p) {
     for (int k = 0; k < n; ++k) sum += fx[k] * T[j][k];
     cj[j] = (j == 0 ? 1.0 : 2.0) * sum / n;
     if (j > 0) rest += std::abs(cj[j]);
+  }
+  if (ends) {
+    // T_j(1) = 1, T_j(-1) = (-1)^j.
+    double at_minus = 0.0, at_plus = 0.0;
+    for (int j = 0; j < n; ++j) {
+      at_plus += cj[j];
+      at_minus += j % 2 == 0 ? cj[j] : -cj[j];
+    }
+    ends[0] = at_minus;
+    ends[1] = at_plus;
+    ends[2] = 1e-12 * (rest + std::abs(cj[0]));
   }
   if (std::abs(cj[0]) > rest * (1.0 + 1e-9)) return false;
   p = Poly{};
