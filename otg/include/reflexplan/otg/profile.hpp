@@ -17,7 +17,7 @@ struct State {
 /// The state after applying constant jerk `jerk` for `duration` seconds from `s` (exact cubic).
 inline State integrate(const State& s, double jerk, double duration) {
   const double t = duration;
-  return {s.position + t * (s.velocity + t * (s.acceleration / 2.0 + t * jerk / 6.0)),
+  return {s.position + t * (s.velocity + t * (s.acceleration / 2.0 + t * jerk * (1.0 / 6.0))),
           s.velocity + t * (s.acceleration + t * jerk / 2.0), s.acceleration + t * jerk};
 }
 
