@@ -1621,9 +1621,15 @@ bool fixed_time_position(const State& start, double pf, double vf, const DofLimi
     auto residual = [&](double vc) { return family_cruise(c, vc, nullptr); };
     double x0 = std::clamp((pf - s.position) / std::max(Tm, 1e-300), l.vmin, l.vmax);
     double f0 = residual(x0);
-    double x1 = std::clamp(x0 + 1e-3 * (l.vmax - l.vmin) * (x0 > 0.5 * (l.vmin + l.vmax) ? -1.0 : 1.0), l.vmin, l.vmax);
+    // The second point: a Newton step with the slope of an instantaneous velocity change (the end
+    // position moves by Tm per unit of cruise velocity), unless that lands back on x0.
+    double x1 = std::clamp(x0 - f0 / std::max(Tm, 1e-300), l.vmin, l.vmax);
+    if (!(std::abs(x1 - x0) > 1e-12 * (l.vmax - l.vmin)))
+      x1 = std::clamp(x0 + 1e-3 * (l.vmax - l.vmin) * (x0 > 0.5 * (l.vmin + l.vmax) ? -1.0 : 1.0), l.vmin, l.vmax);
     double f1 = residual(x1);
-    for (int it = 0; it < 12 && std::isfinite(f0) && std::isfinite(f1) && f1 != f0 && f1 != 0.0; ++it) {
+    // Until the residual is at the rounding of the positions.
+    const double exact = 2.0 * kEps * std::max(std::abs(pf), std::abs(s.position));
+    for (int it = 0; it < 12 && std::isfinite(f0) && std::isfinite(f1) && f1 != f0 && std::abs(f1) > exact; ++it) {
       const double x2 = std::clamp(x1 - f1 * (x1 - x0) / (f1 - f0), l.vmin, l.vmax);
       if (x2 == x1) break;
       x0 = x1, f0 = f1, x1 = x2, f1 = residual(x1);
