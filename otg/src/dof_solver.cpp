@@ -1084,8 +1084,12 @@ void step1_polynomial(const Profile& prefix, const State& s, double pf, double v
         s3.acceleration = amin;
         return integrate(integrate(s3, 0.0, t6), J, -amin / J).position - dp;
       };
-      // Over the first arcs whose velocity peak stays within the limit (hull of those t1).
-      const Domain dom = peak_limited(c);
+      // Over the first arcs whose velocity peak stays within the limit and whose peak leaves room for
+      // the plateau at amin, v1 + a1²/(2J) >= vf + amin²/J (hull of those t1). Rarely the solution:
+      // an empty range saves the fit.
+      Domain dom = peak_limited(c);
+      const FirstArc q(c);
+      dom.require(q.qa, q.qb, q.qc - 2.0 * J * vfm - 2.0 * amin * amin);
       if (dom.count > 0)
         solve_polynomial(
             c, d, prefix, raw, 4, dom.parts[0].begin, dom.parts[dom.count - 1].end,
@@ -1101,9 +1105,17 @@ void step1_polynomial(const Profile& prefix, const State& s, double pf, double v
         const State s2{at_amax.position + t2 * (at_amax.velocity + 0.5 * a_top * t2), v2, a_top};
         return integrate(integrate(s2, -J, (a_top - u) / J), J, -u / J).position - dp;
       };
-      solve_polynomial(
-          c, d, prefix, raw_acc0, 4, u_lowest, 0.0, [&](double u, Profile* out) { return family_acc0_u(c, u, out); },
-          target, l, found);
+      // The plateau's duration is non-negative where u² >= J(v(amax) - vf) + a²/2, and the velocity
+      // peak after it, vf + u²/J, stays within the limit; the bounds are widened by rounding.
+      const double w = J * (at_amax.velocity - vfm) + 0.5 * a_top * a_top;
+      const double u_hi = w > 0.0 ? -std::sqrt(w) * (1.0 - 1e-9) : 0.0;
+      const double u_peak =
+          -std::sqrt(std::max(0.0, J * (c.l.vmax + limit_tolerance(c.l.vmax) - vfm))) * (1.0 + 1e-9) - 1e-300;
+      const double u_lo = std::max(u_lowest, u_peak);
+      if (u_lo <= u_hi)
+        solve_polynomial(
+            c, d, prefix, raw_acc0, 4, u_lo, u_hi, [&](double u, Profile* out) { return family_acc0_u(c, u, out); },
+            target, l, found);
       // ACC0_ACC1 in the plateau t2 (up to the velocity peak's limit): quadratic.
       auto raw_acc0_acc1 = [&](double t2) {
         const State s2 = integrate(at_amax, 0.0, t2);
@@ -1113,9 +1125,14 @@ void step1_polynomial(const Profile& prefix, const State& s, double pf, double v
         return integrate(integrate(s3, 0.0, t6), J, -amin / J).position - dp;
       };
       const double t2_max = std::max(0.0, (c.l.vmax - amax * amax / (2.0 * J) - at_amax.velocity) / amax);
-      solve_polynomial(
-          c, d, prefix, raw_acc0_acc1, 2, 0.0, t2_max,
-          [&](double t, Profile* out) { return family_acc0_acc1(c, t, out); }, target, l, found);
+      // The plateau at amin is non-negative where v2 = v(amax) + a·t2 >= vf - amax²/(2J) + amin²/J.
+      const double v2_min = vfm - amax * amax / (2.0 * J) + amin * amin / J;
+      const double v2_scale = std::abs(vfm) + std::abs(at_amax.velocity) + (amax * amax + amin * amin) / J;
+      const double t2_lo = std::max(0.0, (v2_min - at_amax.velocity - 1e-9 * v2_scale) / a_top);
+      if (t2_lo <= t2_max)
+        solve_polynomial(
+            c, d, prefix, raw_acc0_acc1, 2, t2_lo, t2_max,
+            [&](double t, Profile* out) { return family_acc0_acc1(c, t, out); }, target, l, found);
     }
     Profile& m = found.scratch;
     m.reset(c.s);

@@ -20,14 +20,42 @@ struct Poly {
   int degree = 0;  // no coefficient beyond this index is nonzero
 
   double operator()(double x) const {
+    switch (degree) {  // the degrees the families have, unrolled (same operations as the loop)
+      case 2: return horner<2>(x);
+      case 3: return horner<3>(x);
+      case 4: return horner<4>(x);
+      default: break;
+    }
     double r = c[degree];
     for (int k = degree - 1; k >= 0; --k) r = r * x + c[k];
     return r;
   }
   /// p(x) and p'(x) in one pass (two independent chains).
   void evaluate(double x, double& value, double& slope) const {
+    switch (degree) {
+      case 2: return horner<2>(x, value, slope);
+      case 3: return horner<3>(x, value, slope);
+      case 4: return horner<4>(x, value, slope);
+      default: break;
+    }
     double v = c[degree], d = 0.0;
     for (int k = degree - 1; k >= 0; --k) {
+      d = d * x + v;
+      v = v * x + c[k];
+    }
+    value = v;
+    slope = d;
+  }
+  template <int D>
+  double horner(double x) const {
+    double r = c[D];
+    for (int k = D - 1; k >= 0; --k) r = r * x + c[k];
+    return r;
+  }
+  template <int D>
+  void horner(double x, double& value, double& slope) const {
+    double v = c[D], d = 0.0;
+    for (int k = D - 1; k >= 0; --k) {
       d = d * x + v;
       v = v * x + c[k];
     }
