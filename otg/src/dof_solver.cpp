@@ -1034,12 +1034,17 @@ void step1_polynomial(const Profile& prefix, const State& s, double pf, double v
       // The member without the first arc (t1 = 0, a boundary inside the u range).
       add_boundary_members(
           c, d, prefix, [&](double t, Profile* out) { return family_none(c, t, out); }, 0.0, 0.0, target, l, found);
+      // A member has a real peak, a1² = u² - C >= 0, and one within the limits: |a1| <= amax, or
+      // <= |a0| for a negative peak (t1 >= 0); the u range is narrowed to those, widened by rounding.
+      const double a1_most = std::max(amax + limit_tolerance(amax), std::abs(a0));
+      const double u_hi = C > 0.0 ? -std::sqrt(C) * (1.0 - 1e-9) : 0.0;
+      const double u_lo = std::max(u_lowest, -std::sqrt(std::max(0.0, a1_most * a1_most + C)) * (1.0 + 1e-9) - 1e-300);
       double roots[Poly::kMaxDegree];
-      bool continue_none = true;
-      const int n = polynomial_roots(raw, 4, u_lowest, 0.0, roots);
+      bool continue_none = u_lo <= u_hi;
+      const int n = continue_none ? polynomial_roots(raw, 4, u_lo, u_hi, roots) : 0;
       // Near the target at rest relative to vf, the other branch is the formal path that undoes its
       // first arc (t1 < 0): it ends on target for every u and the product carries no information.
-      if (largest_product <= 1e-9 * largest_term) {
+      if (continue_none && largest_product <= 1e-9 * largest_term) {
         solve_family(c, d, prefix, family_none, none_domain(c), target, l, found);
         continue_none = false;
       }
