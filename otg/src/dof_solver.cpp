@@ -17,6 +17,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 namespace reflexplan::otg::detail {
 
@@ -1606,18 +1607,21 @@ bool fixed_time_position(const State& start, double pf, double vf, const DofLimi
   if (Tm < 0.0) return false;
   const Target target{pf, vf, true};
 
-  // Members of duration T found along the way, for blending when no member hits the target.
-  Member below{}, above{};
-  bool have_below = false, have_above = false;
+  // Members of duration T found along the way, for blending when no member hits the target (built
+  // only then: a Profile is large to clear).
+  std::optional<Member> below, above;
   // Members are compared after the brake (which both share); the brake is prepended at the end.
   auto finish = [&](const Profile& main) {
     profile = prefix;
     append_mirrored(profile, main, 1.0);
   };
+  Profile mirrored_back;  // a member built in mirrored coordinates, in original ones
   auto consider = [&](const Profile& member_mirrored, double d) -> bool {
-    Profile main;
-    main.reset(s);
-    append_mirrored(main, member_mirrored, d);
+    if (d < 0.0) {
+      mirrored_back.reset(s);
+      append_mirrored(mirrored_back, member_mirrored, d);
+    }
+    const Profile& main = d < 0.0 ? mirrored_back : member_mirrored;
     bool hit = false;
     if (!valid_profile(main, target, l, &hit)) return false;
     if (hit) {
@@ -1625,14 +1629,8 @@ bool fixed_time_position(const State& start, double pf, double vf, const DofLimi
       return true;
     }
     const double pe = main.end().position;
-    if (pe < pf && (!have_below || pe > below.end_position)) {
-      below = {main, pe};
-      have_below = true;
-    }
-    if (pe > pf && (!have_above || pe < above.end_position)) {
-      above = {main, pe};
-      have_above = true;
-    }
+    if (pe < pf && (!below || pe > below->end_position)) below = Member{main, pe};
+    if (pe > pf && (!above || pe < above->end_position)) above = Member{main, pe};
     return false;
   };
 
@@ -1725,9 +1723,9 @@ bool fixed_time_position(const State& start, double pf, double vf, const DofLimi
       }
     }
   }
-  if (have_below && have_above) {
-    const double lambda = (pf - below.end_position) / (above.end_position - below.end_position);
-    const Profile main = blend(above.profile, below.profile, lambda);
+  if (below && above) {
+    const double lambda = (pf - below->end_position) / (above->end_position - below->end_position);
+    const Profile main = blend(above->profile, below->profile, lambda);
     if (valid_profile(main, target, l)) {
       finish(main);
       return true;
