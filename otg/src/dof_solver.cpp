@@ -1093,9 +1093,17 @@ void step1_polynomial(const Profile& prefix, const State& s, double pf, double v
       // Over the first arcs whose velocity peak stays within the limit and whose peak leaves room for
       // the plateau at amin, v1 + a1²/(2J) >= vf + amin²/J (hull of those t1). Rarely the solution:
       // an empty range saves the fit.
-      Domain dom = peak_limited(c);
-      const FirstArc q(c);
-      dom.require(q.qa, q.qb, q.qc - 2.0 * J * vfm - 2.0 * amin * amin);
+      // a1² + 2J·v1 is convex in t1: where it is below that bound at both ends of the first arc, the
+      // family is empty without computing the domain.
+      const double room = 2.0 * J * vfm + 2.0 * amin * amin;
+      const double q_start = a0 * a0 + 2.0 * J * v0, q_end = at_amax.acceleration * at_amax.acceleration + 2.0 * J * at_amax.velocity;
+      const bool possible = std::max(q_start, q_end) >= room - 1e-9 * (std::abs(room) + std::abs(q_start) + std::abs(q_end));
+      Domain dom;
+      if (possible) {
+        dom = peak_limited(c);
+        const FirstArc q(c);
+        dom.require(q.qa, q.qb, q.qc - room);
+      }
       if (dom.count > 0)
         solve_polynomial(
             c, d, prefix, raw, 4, dom.parts[0].begin, dom.parts[dom.count - 1].end,
