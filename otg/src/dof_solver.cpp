@@ -716,6 +716,8 @@ bool family_vel(const Step1Context& c, Profile& out) {
   const double vmax = c.l.vmax;
   const VelocityChange up = velocity_change(c.s.velocity, c.s.acceleration, vmax, c.l);
   const State s3 = apply(c.s, up);
+  // From vmax down to vf >= 0 the motion goes on forward: past the target already, no cruise fits.
+  if (c.vf >= 0.0 && s3.position > c.pf) return false;
   const VelocityChange down = velocity_change(vmax, 0.0, c.vf, c.l);
   const State e = apply({s3.position, vmax, 0.0}, down);
   const double t4 = (c.pf - e.position) / vmax;
