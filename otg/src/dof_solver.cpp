@@ -582,7 +582,8 @@ State brake(const State& s0, const DofLimits& l, Profile& p, bool velocity_limit
 // The valid Step 1 solutions: the fastest profile, and every duration (for the blocked intervals).
 struct Candidates {
   static constexpr int kMax = 48;
-  Profile best;
+  explicit Candidates(Profile& out) : best(out) {}
+  Profile& best;  // the caller's output (a Profile is large to clear and to copy)
   std::array<double, kMax> durations;
   int count = 0;
   Profile scratch;  // the member being built (reused: a Profile is large to clear)
@@ -1481,7 +1482,7 @@ bool time_optimal_position(const State& start, double pf, double vf, const DofLi
   Profile prefix;
   prefix.reset(start);
   const State s = brake(start, l, prefix, true);
-  Candidates found;
+  Candidates found(profile);
   add_final_velocity_change(prefix, s, pf, vf, l, found);
   const int before = found.count;
   if (closed_forms) step1_polynomial(prefix, s, pf, vf, l, found);
@@ -1490,7 +1491,6 @@ bool time_optimal_position(const State& start, double pf, double vf, const DofLi
   if (found.count == 0) return false;
   double durations[Candidates::kMax];
   const int n = distinct_durations(found, durations);
-  profile = found.best;
   // Valid solutions beyond the fastest come in pairs bounding blocked intervals. An even count means
   // the fastest is an isolated solution (its branch ends where it starts: a double root merged with
   // it), so the first interval begins right after it.
@@ -1625,13 +1625,14 @@ bool fixed_time_position(const State& start, double pf, double vf, const DofLimi
     profile = prefix;
     append_mirrored(profile, main, 1.0);
   };
-  Profile mirrored_back;  // a member built in mirrored coordinates, in original ones
+  std::optional<Profile> mirrored_back;  // a member built in mirrored coordinates, in original ones
   auto consider = [&](const Profile& member_mirrored, double d) -> bool {
     if (d < 0.0) {
-      mirrored_back.reset(s);
-      append_mirrored(mirrored_back, member_mirrored, d);
+      if (!mirrored_back) mirrored_back.emplace();
+      mirrored_back->reset(s);
+      append_mirrored(*mirrored_back, member_mirrored, d);
     }
-    const Profile& main = d < 0.0 ? mirrored_back : member_mirrored;
+    const Profile& main = d < 0.0 ? *mirrored_back : member_mirrored;
     bool hit = false;
     if (!valid_profile(main, target, l, &hit)) return false;
     if (hit) {
