@@ -1039,9 +1039,12 @@ void step1_polynomial(const Profile& prefix, const State& s, double pf, double v
       add_boundary_members(
           c, d, prefix, [&](double t, Profile* out) { return family_none(c, t, out); }, 0.0, 0.0, target, l, found);
       // A member has a real peak, a1² = u² - C >= 0, and one within the limits: |a1| <= amax, or
-      // <= |a0| for a negative peak (t1 >= 0); the u range is narrowed to those, widened by rounding.
+      // <= |a0| for a negative peak (t1 >= 0); the u range is narrowed to those. It reaches a little
+      // into the imaginary peaks (u² < C): a member with a1 = 0 sits where the product changes sign
+      // from the real to the imaginary side, which is then inside the range, not on its end, where
+      // rounding would decide whether the sign change is seen.
       const double a1_most = std::max(amax + limit_tolerance(amax), std::abs(a0));
-      const double u_hi = C > 0.0 ? -std::sqrt(C) * (1.0 - 1e-9) : 0.0;
+      const double u_hi = C > 0.0 ? -0.95 * std::sqrt(C) : 0.0;
       const double u_lo = std::max(u_lowest, -std::sqrt(std::max(0.0, a1_most * a1_most + C)) * (1.0 + 1e-9) - 1e-300);
       double roots[Poly::kMaxDegree];
       bool continue_none = u_lo <= u_hi;
