@@ -1014,8 +1014,15 @@ void step1_polynomial(const Profile& prefix, const State& s, double pf, double v
       };
       double largest_product = 0.0, largest_term = 0.0;
       // One branch's end position, formally (durations of either sign), for a real peak a1.
-      auto branch = [&](double u, double a1) {
-        return integrate(integrate(integrate(start, J, (a1 - a0) / J), -J, (a1 - u) / J), J, -u / J).position - dp;
+      const double iJ = 1.0 / J, half_iJ = 0.5 * iJ;
+      auto branch = [&, iJ, half_iJ](double u, double a1) {
+        const double t1 = (a1 - a0) * iJ, td = (a1 - u) * iJ, tu = -u * iJ;
+        const double v1 = v0 + (a1 * a1 - a0 * a0) * half_iJ;
+        const double v2 = v1 + (a1 * a1 - u * u) * half_iJ;
+        const double p1 = t1 * (v0 + t1 * (0.5 * a0 + t1 * J * (1.0 / 6.0)));
+        const double p2 = td * (v1 + td * (0.5 * a1 - td * J * (1.0 / 6.0)));
+        const double p3 = tu * (v2 + tu * (0.5 * u + tu * J * (1.0 / 6.0)));
+        return p1 + p2 + p3 - dp;
       };
       auto raw = [&](double u) {
         // Both branches' residuals multiplied: better conditioned than A² - q·B² where they are
