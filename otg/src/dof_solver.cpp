@@ -1071,7 +1071,8 @@ void step1_polynomial(const Profile& prefix, const State& s, double pf, double v
           if (s0 != 0.0 && std::abs(e.A + sign * s0 * e.B) > std::abs(e.A - sign * s0 * e.B)) continue;
           if (s0 == 0.0 && sign < 0.0) continue;
           auto family = [&](double u, Profile* out) { return family_none_u(c, u, sign, out); };
-          const Polished in_u = polish_root([&](double x) { return family(x, nullptr); }, u0, u_lowest, 0.0, end_rounding(c));
+          const Polished in_u =
+              polish_root([&](double x) { return family(x, nullptr); }, u0, u_lowest, 0.0, end_rounding(c));
           if (std::isnan(in_u.f)) continue;
           const double u = in_u.x, f_u = std::abs(in_u.f);
           // Next to a1 = 0 the residual is not smooth in u: unless u resolved the end to rounding,
@@ -1080,7 +1081,8 @@ void step1_polynomial(const Profile& prefix, const State& s, double pf, double v
           auto in_t1 = [&](double t, Profile* out) { return family_none(c, t, out); };
           double t = kNaN, f_t = kNaN;
           if (!(f_u <= 1e-14 * (1.0 + std::abs(c.pf) + std::abs(c.s.position))) && t1_0 >= 0.0) {
-            const Polished p = polish_root([&](double x) { return in_t1(x, nullptr); }, t1_0, 0.0, t1_max, end_rounding(c));
+            const Polished p =
+                polish_root([&](double x) { return in_t1(x, nullptr); }, t1_0, 0.0, t1_max, end_rounding(c));
             t = p.x;
             f_t = std::abs(p.f);
           }
@@ -1109,8 +1111,10 @@ void step1_polynomial(const Profile& prefix, const State& s, double pf, double v
       // a1² + 2J·v1 is convex in t1: where it is below that bound at both ends of the first arc, the
       // family is empty without computing the domain.
       const double room = 2.0 * J * vfm + 2.0 * amin * amin;
-      const double q_start = a0 * a0 + 2.0 * J * v0, q_end = at_amax.acceleration * at_amax.acceleration + 2.0 * J * at_amax.velocity;
-      const bool possible = std::max(q_start, q_end) >= room - 1e-9 * (std::abs(room) + std::abs(q_start) + std::abs(q_end));
+      const double q_start = a0 * a0 + 2.0 * J * v0,
+                   q_end = at_amax.acceleration * at_amax.acceleration + 2.0 * J * at_amax.velocity;
+      const bool possible =
+          std::max(q_start, q_end) >= room - 1e-9 * (std::abs(room) + std::abs(q_start) + std::abs(q_end));
       Domain dom;
       if (possible) {
         dom = peak_limited(c);

@@ -21,10 +21,14 @@ struct Poly {
 
   double operator()(double x) const {
     switch (degree) {  // the degrees the families have, unrolled (same operations as the loop)
-      case 2: return horner<2>(x);
-      case 3: return horner<3>(x);
-      case 4: return horner<4>(x);
-      default: break;
+      case 2:
+        return horner<2>(x);
+      case 3:
+        return horner<3>(x);
+      case 4:
+        return horner<4>(x);
+      default:
+        break;
     }
     double r = c[degree];
     for (int k = degree - 1; k >= 0; --k) r = r * x + c[k];
@@ -33,10 +37,14 @@ struct Poly {
   /// p(x) and p'(x) in one pass (two independent chains).
   void evaluate(double x, double& value, double& slope) const {
     switch (degree) {
-      case 2: return horner<2>(x, value, slope);
-      case 3: return horner<3>(x, value, slope);
-      case 4: return horner<4>(x, value, slope);
-      default: break;
+      case 2:
+        return horner<2>(x, value, slope);
+      case 3:
+        return horner<3>(x, value, slope);
+      case 4:
+        return horner<4>(x, value, slope);
+      default:
+        break;
     }
     double v = c[degree], d = 0.0;
     for (int k = degree - 1; k >= 0; --k) {

@@ -186,3 +186,47 @@ TEST(OtgClosedForms, AgreeWithTheSafeguardedSearch) {
 }
 
 }  // namespace
+
+// Two states found when the NONE range was narrowed to real peaks (u² >= C) and the fit's values
+// were perturbed by rounding: their members have a zero peak (a1 = 0), where the product of both
+// branches changes sign from the real to the imaginary side. A 19 ms remainder recalculated near the
+// end of a 7-DOF phase-synchronized motion was lost (a 19.02 ms member was taken instead of the
+// 18.98 ms one); and taking the range's end as an extra root instead gave a 6e-12 m remainder a
+// spurious third solution, hence a blocked interval over durations the phase-synchronized profile
+// reaches validly. Both minima must agree with the safeguarded search, and the second one's blocked
+// interval too (in the first, the closed forms also find the pair at 19.02 ms and 0.549 s, which the
+// search's grid misses).
+TEST(OtgClosedForms, ZeroPeakMembersAgreeWithTheSearch) {
+  struct Case {
+    State s;
+    double pf, vf;
+    DofLimits l;
+    bool compare_blocked;
+  };
+  const Case cases[] = {
+      {{-2.0044523269664323, -0.013838943067745378, 0.00865243194114898},
+       -2.0047142283556694,
+       -0.013756744130238648,
+       {12.304407856914047, -21.983914563526177, 4.89431033141572, -6.433789576477417, 1.3689867787064276},
+       false},
+      {{-1.3479019988632444, 7.4298789372727556e-08, -0.00061594102764150026},
+       -1.3479019988572696,
+       0.0,
+       {0.094801460089326134, -0.094801460089326134, 0.056108114427437815, -0.056108114427437815, 2.9582458676041323},
+       true},
+  };
+  for (const Case& c : cases) {
+    Profile fast, reference;
+    BlockedIntervals b_fast, b_reference;
+    ASSERT_TRUE(time_optimal_position(c.s, c.pf, c.vf, c.l, fast, b_fast));
+    ASSERT_TRUE(time_optimal_position_by_search(c.s, c.pf, c.vf, c.l, reference, b_reference));
+    const double t = reference.duration();
+    EXPECT_NEAR(fast.duration(), t, 1e-12 * t) << "start p " << c.s.position;
+    if (!c.compare_blocked) continue;
+    ASSERT_EQ(b_fast.count, b_reference.count) << "start p " << c.s.position;
+    for (std::size_t m = 0; m < b_fast.count; ++m) {
+      EXPECT_NEAR(b_fast.intervals[m].begin, b_reference.intervals[m].begin, 1e-5 * b_reference.intervals[m].begin);
+      EXPECT_NEAR(b_fast.intervals[m].end, b_reference.intervals[m].end, 1e-5 * b_reference.intervals[m].end);
+    }
+  }
+}
