@@ -1237,7 +1237,8 @@ void add_final_velocity_change(const Profile& prefix, const State& s, double pf,
 
 // Sorted distinct durations of the candidates (near-equal ones merged).
 int distinct_durations(const Candidates& c, double* out) {
-  std::array<double, Candidates::kMax> sorted = c.durations;
+  std::array<double, Candidates::kMax> sorted;
+  std::copy(c.durations.begin(), c.durations.begin() + c.count, sorted.begin());
   std::sort(sorted.begin(), sorted.begin() + c.count);
   int n = 0;
   for (int k = 0; k < c.count; ++k) {
