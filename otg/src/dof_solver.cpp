@@ -441,14 +441,16 @@ struct VelocityChange {
 
 VelocityChange velocity_change(double v, double a, double vt, const DofLimits& l, bool past_rounding = false) {
   const double J = l.jerk;
-  const double v_natural = v + a * std::abs(a) / (2.0 * J);  // velocity when a is brought to 0 at once
+  // a²/J once: halving it is exact, so v_natural is bit for bit v + a|a|/(2J).
+  const double a2_J = a * a / J;
+  const double v_natural = v + (a < 0.0 ? -0.5 : 0.5) * a2_J;  // velocity when a is brought to 0 at once
   VelocityChange c{};
   // At vt = v_natural the durations depend on the square root of the difference: snap a difference
   // at the level of rounding to the single arc that brings a to zero (of the state's own scale, or
   // with `past_rounding` of its past's).
   const double difference = vt - v_natural;
   if (past_rounding ? within_past_rounding(difference, v, vt, a, l)
-                    : std::abs(difference) <= 1e-14 * (std::abs(v) + std::abs(vt) + a * a / J)) {
+                    : std::abs(difference) <= 1e-14 * (std::abs(v) + std::abs(vt) + a2_J)) {
     c = {0.0, 0.0, std::abs(a) / J, a > 0 ? J : -J, 0.0, a > 0 ? -J : J};
     return c;
   }
