@@ -5,26 +5,6 @@
 
 namespace reflexplan::otg {
 
-double Profile::duration() const {
-  double t = 0.0;
-  for (std::size_t k = 0; k < count; ++k) t += segments[k].duration;
-  return t;
-}
-
-bool Profile::push(double duration, double jerk) {
-  if (!(duration > 0.0)) return true;
-  return push(duration, jerk, integrate(end(), jerk, duration));
-}
-
-bool Profile::push(double duration, double jerk, const State& exact_end) {
-  if (!(duration > 0.0)) return true;
-  if (count == kMaxSegments) return false;
-  segments[count] = {duration, jerk};
-  ends[count] = exact_end;
-  ++count;
-  return true;
-}
-
 void Profile::snap_end(const State& exact) {
   if (count == 0) return;
   ends[count - 1] = exact;

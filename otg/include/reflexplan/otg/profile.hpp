@@ -62,12 +62,26 @@ struct Profile {
     count = 0;
   }
   /// Sum of the segment durations (s).
-  double duration() const;
+  double duration() const {
+    double t = 0.0;
+    for (std::size_t k = 0; k < count; ++k) t += segments[k].duration;
+    return t;
+  }
   /// Appends a segment, integrating its end state; segments of zero duration are dropped.
   /// Returns false when full.
-  bool push(double duration, double jerk);
+  bool push(double duration, double jerk) {
+    if (!(duration > 0.0)) return true;
+    return push(duration, jerk, integrate(end(), jerk, duration));
+  }
   /// Appends a segment with a given exact end state.
-  bool push(double duration, double jerk, const State& exact_end);
+  bool push(double duration, double jerk, const State& exact_end) {
+    if (!(duration > 0.0)) return true;
+    if (count == kMaxSegments) return false;
+    segments[count] = {duration, jerk};
+    ends[count] = exact_end;
+    ++count;
+    return true;
+  }
   /// Replaces the end state of the last segment by the exact state it is meant to reach. When that
   /// state has zero acceleration, the last duration is also nudged by a few units in the last place
   /// so that summing `acceleration += jerk * duration` over the segments gives exactly zero: then
