@@ -567,10 +567,13 @@ State brake(const State& s0, const DofLimits& l, Profile& p, bool velocity_limit
   if (a < l.amin) return acceleration_brake(-1.0);
   if (!velocity_limits) return s0;
   // A state whose acceleration runs out exactly on a velocity limit (a point of a time-optimal
-  // profile, e.g. fed back from the previous cycle) must not brake because of rounding in v_zero.
-  const double slack = 1e-12 * (std::abs(v) + a * a / (2.0 * J));
-  const bool over = v > l.vmax || (a > 0 && v_zero > l.vmax + slack);
-  const bool under = v < l.vmin || (a < 0 && v_zero < l.vmin - slack);
+  // profile, e.g. fed back from the previous cycle) must not brake because of rounding in v_zero;
+  // nor one that will pass the limit by less than half the tolerance the limits are held to: its
+  // profiles are valid without a brake, and a brake would make a recalculation from a state on a
+  // profile that ends on the limit (a 1.7 s remainder, 2.5e-11 beyond it) take 161 s.
+  const double rounding = 1e-12 * (std::abs(v) + a * a / (2.0 * J));
+  const bool over = v > l.vmax || (a > 0 && v_zero > l.vmax + std::max(rounding, 0.5 * limit_tolerance(l.vmax)));
+  const bool under = v < l.vmin || (a < 0 && v_zero < l.vmin - std::max(rounding, 0.5 * limit_tolerance(l.vmin)));
   // When both hold (above vmax but heading below vmin), the downward violation is the one to fight:
   // the velocity comes back below vmax by itself.
   if (under && (a < 0 || !over)) return velocity_brake(s0, -1.0);

@@ -314,6 +314,18 @@ TEST(OtgProperty, VelocityChangeMatchesClosedForm) {
   });
 }
 
+// A state 1.7 s before the end of a motion that ends on its velocity limit (vf = vmin), on its
+// last arcs: its acceleration runs out 2.5e-11 m/s beyond the limit (found by the soak, seed 14,
+// from a 80 s edge-family motion). That is within the tolerance the limits are held to, so it is not
+// a Variant B start: braking first made the recalculation take 161 s instead of the remaining 1.7 s.
+TEST(OtgProperty, StateEndingOnTheVelocityLimitIsNotBraked) {
+  const Solved r = solve_line(
+      R"({"dofs":1,"current_position":[31.449860572954663],"current_velocity":[-20.491382106005148],"current_acceleration":[-0.04376120781170323],"target_position":[-3.244896218276402],"target_velocity":[-20.528383093361292],"max_velocity":[20.528383093361292],"max_acceleration":[25.34959322569092],"max_jerk":[0.025878273049743328]})");
+  ASSERT_TRUE(r.ok);
+  EXPECT_NEAR(r.trajectory.min_durations[0], 1.6911031597591, 1e-9);
+  EXPECT_EQ(scenarios::check_trajectory(r.input, r.trajectory), "");
+}
+
 // Scale invariance over the numerical range: positions scaled by sp and time by st (velocities by
 // sp/st, ...) scale every duration by st. Limits stay within [1e-3, 1e3]; durations reach hours.
 // A real velocity change of 4.3e-5 under a large acceleration limit and a small jerk (amax²/J =
