@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <type_traits>
 
 namespace reflexplan::otg::detail {
 
@@ -20,50 +21,28 @@ struct Poly {
   int degree = 0;  // no coefficient beyond this index is nonzero
 
   double operator()(double x) const {
-    switch (degree) {  // the degrees the families have, unrolled (same operations as the loop)
-      case 2:
-        return horner<2>(x);
-      case 3:
-        return horner<3>(x);
-      case 4:
-        return horner<4>(x);
-      default:
-        break;
-    }
-    double r = c[degree];
-    for (int k = degree - 1; k >= 0; --k) r = r * x + c[k];
-    return r;
+    double value, slope;
+    evaluate(x, value, slope);
+    return value;
   }
   /// p(x) and p'(x) in one pass (two independent chains).
   void evaluate(double x, double& value, double& slope) const {
-    switch (degree) {
+    switch (degree) {  // the degrees the families have, unrolled (the same operations)
       case 2:
-        return horner<2>(x, value, slope);
+        return horner(x, std::integral_constant<int, 2>{}, value, slope);
       case 3:
-        return horner<3>(x, value, slope);
+        return horner(x, std::integral_constant<int, 3>{}, value, slope);
       case 4:
-        return horner<4>(x, value, slope);
+        return horner(x, std::integral_constant<int, 4>{}, value, slope);
       default:
-        break;
+        return horner(x, degree, value, slope);
     }
-    double v = c[degree], d = 0.0;
-    for (int k = degree - 1; k >= 0; --k) {
-      d = d * x + v;
-      v = v * x + c[k];
-    }
-    value = v;
-    slope = d;
   }
-  template <int D>
-  double horner(double x) const {
-    double r = c[D];
-    for (int k = D - 1; k >= 0; --k) r = r * x + c[k];
-    return r;
-  }
-  template <int D>
-  void horner(double x, double& value, double& slope) const {
-    double v = c[D], d = 0.0;
-    for (int k = D - 1; k >= 0; --k) {
+  // Horner's scheme for the value and the slope; `n` is the degree, a run-time int or a constant.
+  template <class Degree>
+  void horner(double x, Degree n, double& value, double& slope) const {
+    double v = c[n], d = 0.0;
+    for (int k = n - 1; k >= 0; --k) {
       d = d * x + v;
       v = v * x + c[k];
     }
