@@ -1265,11 +1265,16 @@ struct Step2Context {
 };
 
 // Cruise family: velocity change to vc, cruise, velocity change to vf; the cruise fills the time.
-double family_cruise(const Step2Context& c, double vc, Profile* out) {
+// With `slope` given, the derivative of the end position in vc goes there: writing the end position
+// as p0 + vc·T + the two changes' ∫(v − vc) dt, each change of duration D and peak acceleration P
+// contributes |P|/(2J) − D to it (a plateau's or a peak's growth with vc), so the slope is
+// t4 + (|P1| + |P2|)/(2J) > 0: the family's end position increases with vc.
+double family_cruise(const Step2Context& c, double vc, Profile* out, double* slope = nullptr) {
   const VelocityChange first = velocity_change(c.s.velocity, c.s.acceleration, vc, c.l);
   const VelocityChange second = velocity_change(vc, 0.0, c.vf, c.l);
   const double t4 = c.T - first.duration() - second.duration();
   if (t4 < 0.0) return kNaN;
+  if (slope) *slope = t4 + (std::abs(first.peak) + std::abs(second.peak)) / (2.0 * c.l.jerk);
   const State s3 = apply(c.s, first);
   const State e = apply(integrate({s3.position, vc, 0.0}, 0.0, t4), second);
   if (out) {
@@ -1666,24 +1671,25 @@ bool fixed_time_position(const State& start, double pf, double vf, const DofLimi
   };
 
   {
-    // Most synchronized DOFs cruise at about their average velocity: secant steps on the cruise
-    // family from there usually end on a valid member before any search.
+    // Most synchronized DOFs cruise at about their average velocity: Newton steps on the cruise
+    // family from there (its slope in closed form, see family_cruise) usually end on a valid member
+    // before any search, until the residual is at the rounding of the positions. A step into the
+    // velocities without a cruise (NaN) is halved back towards the last member.
     const Step2Context c{s, pf, vf, Tm, l};
-    auto residual = [&](double vc) { return family_cruise(c, vc, nullptr); };
-    double x0 = std::clamp((pf - s.position) / std::max(Tm, 1e-300), l.vmin, l.vmax);
-    double f0 = residual(x0);
-    // The second point: a Newton step with the slope of an instantaneous velocity change (the end
-    // position moves by Tm per unit of cruise velocity), unless that lands back on x0.
-    double x1 = std::clamp(x0 - f0 / std::max(Tm, 1e-300), l.vmin, l.vmax);
-    if (!(std::abs(x1 - x0) > 1e-12 * (l.vmax - l.vmin)))
-      x1 = std::clamp(x0 + 1e-3 * (l.vmax - l.vmin) * (x0 > 0.5 * (l.vmin + l.vmax) ? -1.0 : 1.0), l.vmin, l.vmax);
-    double f1 = residual(x1);
-    // Until the residual is at the rounding of the positions.
+    double slope = 0.0;
+    double x1 = std::clamp((pf - s.position) / std::max(Tm, 1e-300), l.vmin, l.vmax);
+    double f1 = family_cruise(c, x1, nullptr, &slope);
     const double exact = 2.0 * kEps * std::max(std::abs(pf), std::abs(s.position));
-    for (int it = 0; it < 12 && std::isfinite(f0) && std::isfinite(f1) && f1 != f0 && std::abs(f1) > exact; ++it) {
-      const double x2 = std::clamp(x1 - f1 * (x1 - x0) / (f1 - f0), l.vmin, l.vmax);
-      if (x2 == x1) break;
-      x0 = x1, f0 = f1, x1 = x2, f1 = residual(x1);
+    for (int it = 0; it < 12 && std::isfinite(f1) && std::abs(f1) > exact && slope > 0.0; ++it) {
+      if (std::abs(f1) <= 2.0 * kEps * std::abs(x1) * slope) break;  // a step below an ulp of vc
+      double x2 = std::clamp(x1 - f1 / slope, l.vmin, l.vmax), s2 = 0.0;
+      double f2 = family_cruise(c, x2, nullptr, &s2);
+      for (int back = 0; back < 8 && std::isnan(f2); ++back) {
+        x2 = 0.5 * (x1 + x2);
+        f2 = family_cruise(c, x2, nullptr, &s2);
+      }
+      if (x2 == x1 || !(std::abs(f2) < std::abs(f1))) break;
+      x1 = x2, f1 = f2, slope = s2;
     }
     // Taken only when it hits the target to rounding: a member that only comes close (the root lies
     // just beyond the family, e.g. at a cruise of -1e-9 s) is left to the searches below, which find
