@@ -91,8 +91,12 @@ TEST(OtgPolynomial, FitAtChebyshevNodesReproducesThePolynomial) {
     for (int k = 0; k <= p.degree; ++k) p.c[k] = U(g);
     p.c[0] = 0.0;  // a root at 0, so the exclusion cannot apply
     Poly fitted;
-    ASSERT_TRUE(fit_polynomial([&](double x) { return p(x); }, p.degree, fitted)) << "trial " << trial;
+    double ends[3];
+    ASSERT_TRUE(fit_polynomial([&](double x) { return p(x); }, p.degree, fitted, ends)) << "trial " << trial;
     for (int k = 0; k <= p.degree; ++k) EXPECT_NEAR(fitted.c[k], p.c[k], 1e-12) << "trial " << trial << " c" << k;
+    // The values at the interval's ends, from the Chebyshev coefficients, within their rounding.
+    EXPECT_NEAR(ends[0], p(-1.0), 1e-13 + ends[2]) << "trial " << trial;
+    EXPECT_NEAR(ends[1], p(1.0), 1e-13 + ends[2]) << "trial " << trial;
   }
 }
 

@@ -15,6 +15,7 @@ struct State {
 };
 
 /// The state after applying constant jerk `jerk` for `duration` seconds from `s` (exact cubic).
+/// Multiplies by 1/6 rather than dividing: a division here sits on every profile's dependency chain.
 inline State integrate(const State& s, double jerk, double duration) {
   const double t = duration;
   return {s.position + t * (s.velocity + t * (s.acceleration / 2.0 + t * jerk * (1.0 / 6.0))),
