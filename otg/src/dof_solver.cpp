@@ -605,9 +605,9 @@ bool replaces_best(const Candidates& found, double duration, std::size_t segment
   return duration < best - tie || (duration <= best + tie && segments < found.best.count);
 }
 
-// Builds the main profile (after the brake) for one family member into `out` (mirrored coords,
-// starting at `s`), or returns the position residual only when out == nullptr.
 // ---- Step 1 families (up direction, mirrored coordinates) ----
+// Each builds the main profile (after the brake) for one family member into `out` (mirrored
+// coordinates, starting at `s`), or returns the position residual only when out == nullptr.
 
 // The two-arc tail (-J, +J) from (v, a) ending at (vf, 0) with the bottom acceleration u >= amin.
 // Returns false when it does not exist.
@@ -734,11 +734,9 @@ bool family_vel(const Step1Context& c, Profile& out) {
   return true;
 }
 
-// Turns a family member built in mirrored coordinates into a candidate: the brake prefix followed by
-// the member in original coordinates; kept when the part after the brake is valid.
-// The member is validated where it was built (mirroring negates, which is exact), and the profile in
-// original coordinates is assembled only when it is the fastest so far.
-// Records a validated member (built in coordinates mirrored by d, after `prefix`) as a candidate.
+// Records a validated member (built in coordinates mirrored by d, after `prefix`) as a candidate: the
+// profile in original coordinates (the brake prefix, then the member) is assembled only when it is the
+// fastest so far.
 void record_candidate(const Profile& prefix, const Profile& member, double d, Candidates& found) {
   double duration = prefix.duration();  // summed in the order Profile::duration() sums
   for (std::size_t k = 0; k < member.count; ++k) duration += member.segments[k].duration;
@@ -749,6 +747,8 @@ void record_candidate(const Profile& prefix, const Profile& member, double d, Ca
   if (found.count < Candidates::kMax) found.durations[found.count++] = duration;
 }
 
+// Turns a family member built in mirrored coordinates into a candidate when the part after the brake
+// is valid; it is validated where it was built (mirroring negates, which is exact).
 void add_candidate(const Profile& prefix, const Profile& member, double d, const Target& target,
                    const DofLimits& limits, Candidates& found) {
   if (!valid_profile(member, {d * target.position, d * target.velocity, target.check_position}, mirrored(limits, d)))
@@ -897,11 +897,7 @@ Domain none_domain(const Step1Context& c) {
 
 // ---- Step 1 in closed form: each family's end position is a polynomial in its parameter ----
 
-// Secant steps on the family's own residual g from the polynomial's root x0 within [lo, hi]: the
-// coefficients carry rounding (and, for NONE, come from the product of both branches), the residual
-// does not.
 // A polished parameter and the residual there (NaN when the family is undefined at the start).
-// A start whose residual is within `exact` (the rounding of the end position) is kept as it is.
 struct Polished {
   double x, f;
 };
@@ -911,6 +907,9 @@ double end_rounding(const Step1Context& c) {
   return 2.0 * kEps * (std::abs(c.pf) + std::abs(c.s.position));
 }
 
+// Secant steps on the family's own residual g from the polynomial's root x0 within [lo, hi]: the
+// coefficients carry rounding (and, for NONE, come from the product of both branches), the residual
+// does not. A start whose residual is within `exact` (the rounding of the end position) is kept.
 template <class G>
 Polished polish_root(G&& g, double x0, double lo, double hi, double exact) {
   double x_best = x0, f_best = g(x0);
@@ -953,14 +952,14 @@ void add_boundary_members(const Step1Context& c, double d, const Profile& prefix
 // The parameters x in [lo, hi] where `raw` (the family's end-position residual continued beyond
 // its validity, a polynomial of `degree` in x) vanishes; the interval is widened by rounding so
 // that roots on the family's boundaries are kept. Into roots[], ascending; returns the count.
-// With `ends` given, the fitted residuals at lo and hi go there (see fit_polynomial), all zero when
-// the interval is a point.
+// With `ends` given, the fitted residuals at lo and hi go there (see fit_polynomial), all zero (nothing
+// known: the ends are built) when the interval is a point or empty.
 template <class Raw>
 int polynomial_roots(Raw&& raw, int degree, double lo, double hi, double* roots, double* ends = nullptr) {
-  if (!(hi >= lo)) return 0;
   const double mid = 0.5 * (lo + hi), half = 0.5 * (hi - lo);
-  if (half <= 1e-300 * std::max(1.0, std::abs(mid))) {
-    if (ends) ends[0] = ends[1] = ends[2] = 0.0;  // nothing known: the ends are built
+  if (!(hi >= lo) || half <= 1e-300 * std::max(1.0, std::abs(mid))) {
+    if (ends) ends[0] = ends[1] = ends[2] = 0.0;
+    if (!(hi >= lo)) return 0;
     roots[0] = mid;
     return 1;
   }
@@ -978,12 +977,11 @@ void solve_polynomial(const Step1Context& c, double d, const Profile& prefix, Ra
                       double hi, Family&& family, const Target& target, const DofLimits& limits, Candidates& found) {
   double roots[Poly::kMaxDegree];
   double ends[3];
-  const bool fitted_ends = hi >= lo;
   const int n = polynomial_roots(raw, degree, lo, hi, roots, ends);
   auto g = [&](double x) { return family(x, nullptr); };
   for (int r = 0; r < n; ++r)
     add_member(c, d, prefix, family, polish_root(g, roots[r], lo, hi, end_rounding(c)).x, target, limits, found);
-  add_boundary_members(c, d, prefix, family, lo, hi, target, limits, found, fitted_ends ? ends : nullptr);
+  add_boundary_members(c, d, prefix, family, lo, hi, target, limits, found, ends);
 }
 
 void step1_polynomial(const Profile& prefix, const State& s, double pf, double vf, const DofLimits& l,
