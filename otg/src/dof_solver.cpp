@@ -1163,7 +1163,12 @@ void step1_polynomial(const Profile& prefix, const State& s, double pf, double v
       const double v2_min = vfm - amax * amax / (2.0 * J) + amin * amin / J;
       const double v2_scale = std::abs(vfm) + std::abs(at_amax.velocity) + (amax * amax + amin * amin) / J;
       const double t2_lo = std::max(0.0, (v2_min - at_amax.velocity - 1e-9 * v2_scale) / a_top);
-      if (t2_lo <= t2_max)
+      // The velocity peak v(amax) + a·t2 + a²/(2J) is lowest without the plateau: where it is beyond
+      // the limit even there (by more than the validation's tolerance and rounding), the family is
+      // empty and t2_max above is only its clamp.
+      const bool peak_room =
+          at_amax.velocity + amax * amax / (2.0 * J) <= c.l.vmax + limit_tolerance(c.l.vmax) + 1e-9 * v2_scale;
+      if (peak_room && t2_lo <= t2_max)
         solve_polynomial(
             c, d, prefix, raw_acc0_acc1, 2, t2_lo, t2_max,
             [&](double t, Profile* out) { return family_acc0_acc1(c, t, out); }, target, l, found);

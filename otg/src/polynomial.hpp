@@ -192,6 +192,40 @@ inline double monotone_root(const Poly& p, double a, double b, double fa, double
   return x;
 }
 
+// True when p (degree 3 or 4) stays farther than `margin` from zero on [-r, r]: p lies in the
+// convex hull of its Bernstein coefficients there, and they are all beyond the margin on one side.
+// Most quartics without a root, and most derivatives without one, are rejected by this instead of
+// by locating their critical points.
+inline bool bernstein_apart(const Poly& p, double r, double margin) {
+  const double r2 = r * r;
+  const double a0 = p.c[0], a1 = p.c[1] * r, a2 = p.c[2] * r2, a3 = p.c[3] * (r2 * r);
+  double b[5];
+  int n;
+  if (p.degree == 4) {
+    // With x = r(2t - 1), the Bernstein coefficients of degree 4 in t.
+    const double a4 = p.c[4] * (r2 * r2);
+    const double even = a0 + a2 + a4, odd = a1 + a3;
+    b[0] = even - odd;
+    b[1] = a0 - a4 + 0.5 * (a3 - a1);
+    b[2] = a0 + a4 - a2 * (1.0 / 3.0);
+    b[3] = a0 - a4 + 0.5 * (a1 - a3);
+    b[4] = even + odd;
+    n = 5;
+  } else {
+    const double even = a0 + a2, odd = a1 + a3, third = (1.0 / 3.0) * (a1 + a2);
+    b[0] = even - odd;
+    b[1] = a0 + a3 - third;
+    b[2] = a0 - a3 + (1.0 / 3.0) * (a1 - a2);
+    b[3] = even + odd;
+    n = 4;
+  }
+  const bool positive = b[0] > margin;
+  if (!positive && !(b[0] < -margin)) return false;
+  for (int k = 1; k < n; ++k)
+    if (positive ? !(b[k] > margin) : !(b[k] < -margin)) return false;
+  return true;
+}
+
 // tol: the absolute accuracy wanted for the roots (critical points need less: they only separate
 // the monotone pieces).
 inline int roots_in(const Poly& q, double lo, double hi, double r, double* out, int max_roots, double tol) {
@@ -209,6 +243,8 @@ inline int roots_in(const Poly& q, double lo, double hi, double r, double* out, 
     p.c[p.degree--] = 0.0;
   }
   if (term[0] > rest * (1.0 + 1e-12)) return 0;
+  const double touch = 1e-10 * scale;
+  if ((p.degree == 3 || p.degree == 4) && lo == -hi && bernstein_apart(p, hi, touch)) return 0;
   int n = 0;
   auto add = [&](double x) {
     if (n < max_roots && x >= lo && x <= hi) out[n++] = x;
@@ -244,7 +280,6 @@ inline int roots_in(const Poly& q, double lo, double hi, double r, double* out, 
   for (int k = 0; k < nc; ++k)
     if (crit[k] > pts[np - 1] && crit[k] < hi) pts[np++] = crit[k];
   pts[np++] = hi;
-  const double touch = 1e-10 * scale;
   double f_prev = p(pts[0]);
   if (f_prev == 0.0) add(pts[0]);
   for (int k = 0; k + 1 < np; ++k) {

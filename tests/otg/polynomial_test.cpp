@@ -119,6 +119,25 @@ TEST(OtgPolynomial, ExclusionNeverDropsARoot) {
   EXPECT_GT(excluded, 1000);  // the exclusion does apply (it is what makes empty families cheap)
 }
 
+TEST(OtgPolynomial, BernsteinExclusionKeepsItsMargin) {
+  REFLEXPLAN_SEEDED(11);
+  std::mt19937_64 g(seed);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  int apart = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    Poly p;
+    p.degree = 3 + trial % 2;
+    for (int k = 0; k <= p.degree; ++k) p.c[k] = U(g) * (k == 0 ? 2.0 : 1.0);
+    const double r = 1.0 + 1e-9, margin = 1e-3 * std::abs(U(g));
+    if (!poly_detail::bernstein_apart(p, r, margin)) continue;
+    ++apart;
+    // Excluded: p stays beyond the margin, on one side, everywhere on [-r, r].
+    const double s0 = p(-r) > 0.0 ? 1.0 : -1.0;
+    for (int k = 0; k <= 4000; ++k) ASSERT_GT(s0 * p(-r + k * r / 2000.0), margin) << "trial " << trial;
+  }
+  EXPECT_GT(apart, 2000);  // the exclusion does apply
+}
+
 TEST(OtgPolynomial, SqrtRingGivesBothBranches) {
   REFLEXPLAN_SEEDED(11);
   std::mt19937_64 g(seed);
