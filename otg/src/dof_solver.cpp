@@ -17,7 +17,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
-#include <optional>
+#include <new>
 
 namespace reflexplan::otg::detail {
 
@@ -601,7 +601,7 @@ struct Candidates {
 // the square root of a velocity difference of 1e-11, resolved only to 1e-4 of itself).
 bool replaces_best(const Candidates& found, double duration, std::size_t segments) {
   if (found.count == 0) return true;
-  const double best = found.best.duration(), tie = 1e-12 * std::max(1.0, best);
+  const double best = found.best.duration(), tie = std::max(1e-12 * std::max(1.0, best), 1e-9 * best);
   return duration < best - tie || (duration <= best + tie && segments < found.best.count);
 }
 
@@ -971,6 +971,43 @@ int polynomial_roots(Raw&& raw, int degree, double lo, double hi, double* roots,
   return n;
 }
 
+// polynomial_roots on [lo, hi], graded towards hi: a fit resolves `raw` only to the accuracy of its
+// values relative to the largest of them (about 1e-8 for the product of NONE's branches, whose
+// formal branch far from the solutions is evaluated from positions 1e9 times larger than itself),
+// and the remainder of a motion (a member next to hi, where the family's accelerations vanish) can
+// have residuals far below that: a 3e-5 m wiggle at u = -4.6e-4 on [-2.05, 0] has a product of 1e-9
+// against values of 1 at u = -2. While raw at hi is that small against the largest value fitted,
+// the part next to hi (1/64 of the interval) is fitted again on its own. The coarser fits' roots are
+// kept as well: next to a family boundary a root that rounding misplaces can still polish into the
+// valid member on the boundary, where the exact root of the product lies just outside the family.
+// Ascending, at most kMaxGradedRoots.
+constexpr int kMaxGradedRoots = 12;
+template <class Raw>
+int graded_polynomial_roots(Raw&& raw, int degree, double lo, double hi, double* roots) {
+  int n = 0;
+  for (int level = 0;; ++level) {
+    double largest = 0.0;
+    auto tracked = [&](double x) {
+      const double f = raw(x);
+      largest = std::max(largest, std::abs(f));
+      return f;
+    };
+    double part[Poly::kMaxDegree], ends[3];
+    const int m = polynomial_roots(tracked, degree, lo, hi, part, ends);
+    for (int k = 0; k < m && n < kMaxGradedRoots; ++k) roots[n++] = part[k];
+    const double split = hi - (hi - lo) / 64.0;
+    // The fitted end value is accurate to far better than 1e-3 of the largest: where it is above
+    // that, raw is resolved next to hi. (raw is not evaluated here: callers track its values.) An
+    // interval too short to fit (nothing evaluated) is not graded.
+    const bool resolved =
+        level == 7 || largest == 0.0 || !(split > lo && split < hi) || std::abs(ends[1]) > 1e-3 * largest;
+    if (resolved) break;
+    lo = split;
+  }
+  poly_detail::sort_small(roots, n);
+  return n;
+}
+
 // Solves one family: polynomial roots of `raw`, polished on `family`, validated and added.
 template <class Raw, class Family>
 void solve_polynomial(const Step1Context& c, double d, const Profile& prefix, Raw&& raw, int degree, double lo,
@@ -1056,9 +1093,9 @@ void step1_polynomial(const Profile& prefix, const State& s, double pf, double v
       const double a1_most = std::max(amax + limit_tolerance(amax), std::abs(a0));
       const double u_hi = C > 0.0 ? -0.95 * std::sqrt(C) : 0.0;
       const double u_lo = std::max(u_lowest, -std::sqrt(std::max(0.0, a1_most * a1_most + C)) * (1.0 + 1e-9) - 1e-300);
-      double roots[Poly::kMaxDegree];
+      double roots[kMaxGradedRoots];
       bool continue_none = u_lo <= u_hi;
-      const int n = continue_none ? polynomial_roots(raw, 4, u_lo, u_hi, roots) : 0;
+      const int n = continue_none ? graded_polynomial_roots(raw, 4, u_lo, u_hi, roots) : 0;
       // Near the target at rest relative to vf, the other branch is the formal path that undoes its
       // first arc (t1 < 0): it ends on target for every u and the product carries no information.
       if (continue_none && largest_product <= 1e-9 * largest_term) {
@@ -1231,7 +1268,18 @@ void add_final_velocity_change(const Profile& prefix, const State& s, double pf,
   const double T = change.duration();
   const double rounding =
       4.0 * kEps * (std::abs(s.position) + std::abs(s.velocity) * T + std::abs(s.acceleration) * T * T + std::abs(pf));
-  if (!(std::abs(e.position - pf) <= 1e-9 * std::max(1.0, std::abs(pf)) + rounding)) return;
+  const double miss = std::abs(e.position - pf), target_scale = std::max(1.0, std::abs(pf));
+  if (!(miss <= 1e-8 * target_scale)) return;  // never beyond the accuracy
+  if (!(miss <= 1e-9 * target_scale + rounding)) {
+    // The change's end position hangs on the square root of the velocity difference (the duration
+    // of its arcs): the rounding a state's velocity carries from its past (a few units in the last
+    // place; also from the projection onto a phase-synchronized line) moves it by more than 1e-9
+    // when that difference is small (4 ulps of 28.57 m/s on a 4e-7 m/s change: 4e-9 m).
+    const double dv = 4.0 * kEps * std::max(std::abs(s.velocity), std::abs(vf));
+    const State moved = {s.position, s.velocity + dv, s.acceleration};
+    const State e2 = apply(moved, velocity_change(moved.velocity, moved.acceleration, vf, l, true));
+    if (!(miss <= 1e-9 * target_scale + rounding + std::abs(e2.position - e.position))) return;
+  }
   Profile& m = found.scratch;
   m.reset(s);
   m.push(change.t1, change.j1);
@@ -1272,20 +1320,36 @@ struct Step2Context {
 // as p0 + vc·T + the two changes' ∫(v − vc) dt, each change of duration D and peak acceleration P
 // contributes |P|/(2J) − D to it (a plateau's or a peak's growth with vc), so the slope is
 // t4 + (|P1| + |P2|)/(2J) > 0: the family's end position increases with vc.
+// A member of the cruise family, evaluated: its velocity changes, the cruise and the end position
+// residual (NaN when the changes leave no time to cruise).
+struct Cruise {
+  VelocityChange first, second;
+  double vc, t4, residual;
+};
+
+Cruise cruise_member(const Step2Context& c, double vc, double* slope = nullptr) {
+  Cruise m{velocity_change(c.s.velocity, c.s.acceleration, vc, c.l), velocity_change(vc, 0.0, c.vf, c.l), vc, 0.0,
+           kNaN};
+  m.t4 = c.T - m.first.duration() - m.second.duration();
+  if (m.t4 < 0.0) return m;
+  if (slope) *slope = m.t4 + (std::abs(m.first.peak) + std::abs(m.second.peak)) / (2.0 * c.l.jerk);
+  const State s3 = apply(c.s, m.first);
+  const State e = apply(integrate({s3.position, vc, 0.0}, 0.0, m.t4), m.second);
+  m.residual = e.position - c.pf;
+  return m;
+}
+
+// Appends the segments of an evaluated member (residual not NaN) to `out`.
+void push_cruise(Profile& out, const Step2Context& c, const Cruise& m) {
+  push(out, m.first, m.vc);
+  out.push(m.t4, 0.0);
+  push(out, m.second, c.vf);
+}
+
 double family_cruise(const Step2Context& c, double vc, Profile* out, double* slope = nullptr) {
-  const VelocityChange first = velocity_change(c.s.velocity, c.s.acceleration, vc, c.l);
-  const VelocityChange second = velocity_change(vc, 0.0, c.vf, c.l);
-  const double t4 = c.T - first.duration() - second.duration();
-  if (t4 < 0.0) return kNaN;
-  if (slope) *slope = t4 + (std::abs(first.peak) + std::abs(second.peak)) / (2.0 * c.l.jerk);
-  const State s3 = apply(c.s, first);
-  const State e = apply(integrate({s3.position, vc, 0.0}, 0.0, t4), second);
-  if (out) {
-    push(*out, first, vc);
-    out->push(t4, 0.0);
-    push(*out, second, c.vf);
-  }
-  return e.position - c.pf;
+  const Cruise m = cruise_member(c, vc, slope);
+  if (out && !std::isnan(m.residual)) push_cruise(*out, c, m);
+  return m.residual;
 }
 
 // The cruise velocities with a cruise of non-negative duration: D(vc) <= T, D = the durations of
@@ -1469,6 +1533,45 @@ struct Member {
   double end_position;
 };
 
+// Storage for a value constructed only when first needed. Unlike std::optional, which GCC clears in
+// full when it is constructed, it costs nothing until then: Step 2 keeps three Profiles in reserve
+// (640 bytes each) that most calls never use.
+template <class T>
+class Deferred {
+ public:
+  Deferred() {}
+  Deferred(const Deferred&) = delete;
+  Deferred& operator=(const Deferred&) = delete;
+  ~Deferred() {
+    if (engaged_) value_.~T();
+  }
+  explicit operator bool() const { return engaged_; }
+  T& operator*() { return value_; }
+  T* operator->() { return &value_; }
+  /// Constructs the value (value-initialized) when there is none yet; returns it.
+  T& get() {
+    if (!engaged_) {
+      new (&value_) T();
+      engaged_ = true;
+    }
+    return value_;
+  }
+  void set(const T& v) {
+    if (engaged_) {
+      value_ = v;
+    } else {
+      new (&value_) T(v);
+      engaged_ = true;
+    }
+  }
+
+ private:
+  union {
+    T value_;
+  };
+  bool engaged_ = false;
+};
+
 Profile blend(const Profile& a, const Profile& b, double lambda) {
   // Jerk λ·j_a(t) + (1-λ)·j_b(t) on the union of both breakpoint sets; the states at the
   // breakpoints are the same convex combination of both members' exact states.
@@ -1637,27 +1740,29 @@ bool arrive_then_cruise(const State& start, double pf, double vf, const DofLimit
 }  // namespace
 
 bool fixed_time_position(const State& start, double pf, double vf, const DofLimits& l, double T, Profile& profile) {
-  Profile prefix;
-  prefix.reset(start);
-  const State s = brake(start, l, prefix, true);
-  const double t_brake = prefix.duration();
+  // The brake goes straight into the output (a Profile is large to clear and to copy); the member
+  // found is appended after it.
+  profile.reset(start);
+  const State s = brake(start, l, profile, true);
+  const std::size_t brake_segments = profile.count;
+  const double t_brake = profile.duration();
   const double Tm = T - t_brake;
   if (Tm < 0.0) return false;
   const Target target{pf, vf, true};
 
   // Members of duration T found along the way, for blending when no member hits the target (built
   // only then: a Profile is large to clear).
-  std::optional<Member> below, above;
-  // Members are compared after the brake (which both share); the brake is prepended at the end.
+  Deferred<Member> below, above;
+  // Members are compared after the brake (which both share).
   auto finish = [&](const Profile& main) {
-    profile = prefix;
+    if (&main == &profile) return;  // built in place
+    profile.count = brake_segments;
     append_mirrored(profile, main, 1.0);
   };
-  std::optional<Profile> mirrored_back;  // a member built in mirrored coordinates, in original ones
+  Deferred<Profile> mirrored_back;  // a member built in mirrored coordinates, in original ones
   auto consider = [&](const Profile& member_mirrored, double d) -> bool {
     if (d < 0.0) {
-      if (!mirrored_back) mirrored_back.emplace();
-      mirrored_back->reset(s);
+      mirrored_back.get().reset(s);
       append_mirrored(*mirrored_back, member_mirrored, d);
     }
     const Profile& main = d < 0.0 ? *mirrored_back : member_mirrored;
@@ -1668,8 +1773,8 @@ bool fixed_time_position(const State& start, double pf, double vf, const DofLimi
       return true;
     }
     const double pe = main.end().position;
-    if (pe < pf && (!below || pe > below->end_position)) below = Member{main, pe};
-    if (pe > pf && (!above || pe < above->end_position)) above = Member{main, pe};
+    if (pe < pf && (!below || pe > below->end_position)) below.set(Member{main, pe});
+    if (pe > pf && (!above || pe < above->end_position)) above.set(Member{main, pe});
     return false;
   };
 
@@ -1680,28 +1785,37 @@ bool fixed_time_position(const State& start, double pf, double vf, const DofLimi
     // velocities without a cruise (NaN) is halved back towards the last member.
     const Step2Context c{s, pf, vf, Tm, l};
     double slope = 0.0;
-    double x1 = std::clamp((pf - s.position) / std::max(Tm, 1e-300), l.vmin, l.vmax);
-    double f1 = family_cruise(c, x1, nullptr, &slope);
+    Cruise m1 = cruise_member(c, std::clamp((pf - s.position) / std::max(Tm, 1e-300), l.vmin, l.vmax), &slope);
     const double exact = 2.0 * kEps * std::max(std::abs(pf), std::abs(s.position));
-    for (int it = 0; it < 12 && std::isfinite(f1) && std::abs(f1) > exact && slope > 0.0; ++it) {
+    for (int it = 0; it < 12 && std::isfinite(m1.residual) && std::abs(m1.residual) > exact && slope > 0.0; ++it) {
+      const double x1 = m1.vc, f1 = m1.residual;
       if (std::abs(f1) <= 2.0 * kEps * std::abs(x1) * slope) break;  // a step below an ulp of vc
       double x2 = std::clamp(x1 - f1 / slope, l.vmin, l.vmax), s2 = 0.0;
-      double f2 = family_cruise(c, x2, nullptr, &s2);
-      for (int back = 0; back < 8 && std::isnan(f2); ++back) {
+      Cruise m2 = cruise_member(c, x2, &s2);
+      for (int back = 0; back < 8 && std::isnan(m2.residual); ++back) {
         x2 = 0.5 * (x1 + x2);
-        f2 = family_cruise(c, x2, nullptr, &s2);
+        m2 = cruise_member(c, x2, &s2);
       }
-      if (x2 == x1 || !(std::abs(f2) < std::abs(f1))) break;
-      x1 = x2, f1 = f2, slope = s2;
+      if (x2 == x1 || !(std::abs(m2.residual) < std::abs(f1))) break;
+      m1 = m2, slope = s2;
     }
     // Taken only when it hits the target to rounding: a member that only comes close (the root lies
     // just beyond the family, e.g. at a cruise of -1e-9 s) is left to the searches below, which find
     // the exact member elsewhere; a trajectory that ends off its target by more than rounding is not
     // reproduced by a recalculation from its own states (criterion iv).
-    if (std::abs(f1) <= 1e-13 * std::max({1.0, std::abs(pf), std::abs(s.position)})) {
-      Profile m;
-      m.reset(c.s);
-      if (!std::isnan(family_cruise(c, x1, &m)) && consider(m, 1.0)) return true;
+    if (std::abs(m1.residual) <= 1e-13 * std::max({1.0, std::abs(pf), std::abs(s.position)})) {
+      if (brake_segments == 0) {
+        // Built in place (the usual case: no brake): the output is the member.
+        profile.reset(s);
+        push_cruise(profile, c, m1);
+        if (consider(profile, 1.0)) return true;
+        profile.reset(start);
+      } else {
+        Profile m;
+        m.reset(c.s);
+        push_cruise(m, c, m1);
+        if (consider(m, 1.0)) return true;
+      }
     }
   }
   for (double d : {+1.0, -1.0}) {
@@ -1771,6 +1885,8 @@ bool fixed_time_position(const State& start, double pf, double vf, const DofLimi
       return true;
     }
   }
+  profile.count = brake_segments;
+  const Profile prefix = profile;
   return reduced_acceleration(prefix, pf, vf, l, T, profile) || arrive_then_cruise(start, pf, vf, l, T, profile);
 }
 

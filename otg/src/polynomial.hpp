@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <type_traits>
 
 namespace reflexplan::otg::detail {
@@ -163,6 +164,8 @@ bool fit_polynomial(F&& f, int degree, Poly& p, double* ends = nullptr) {
 
 namespace poly_detail {
 
+inline constexpr double kNaN_poly = std::numeric_limits<double>::quiet_NaN();
+
 // Ascending order of a few values (insertion sort: no library call for at most seven).
 inline void sort_small(double* x, int n) {
   for (int i = 1; i < n; ++i)
@@ -226,6 +229,39 @@ inline bool bernstein_apart(const Poly& p, double r, double margin) {
   return true;
 }
 
+// The quartic p's root in [-r, r] when it provably has exactly one and no critical point touching
+// zero elsewhere (what the isolation below would also report, to within tol), else NaN. One sign
+// change in p's Bernstein coefficients there means exactly one root x*; with p = (x - x*)·q and
+// |q| >= M on [-r, r], a critical point x_c (p' = q + (x - x*)q' = 0) has |x_c - x*| >= M/max|q'|,
+// so |p(x_c)| >= M²/max|q'|: far from touching when that is well above `touch`.
+inline double single_root(const Poly& p, double r, double scale, double touch, double tol) {
+  const double r2 = r * r;
+  const double a0 = p.c[0], a1 = p.c[1] * r, a2 = p.c[2] * r2, a3 = p.c[3] * (r2 * r), a4 = p.c[4] * (r2 * r2);
+  const double even = a0 + a2 + a4, odd = a1 + a3;
+  const double b[5] = {even - odd, a0 - a4 + 0.5 * (a3 - a1), a0 + a4 - a2 * (1.0 / 3.0), a0 - a4 + 0.5 * (a1 - a3),
+                       even + odd};
+  int changes = 0;
+  for (int k = 0; k < 5; ++k) {
+    if (b[k] == 0.0) return kNaN_poly;
+    if (k > 0) changes += (b[k] > 0.0) != (b[k - 1] > 0.0);
+  }
+  if (changes != 1) return kNaN_poly;
+  const double f_lo = p(-r), f_hi = p(r);
+  if (!(f_lo != 0.0 && f_hi != 0.0 && (f_lo > 0.0) != (f_hi > 0.0))) return kNaN_poly;
+  const double x = monotone_root(p, -r, r, f_lo, f_hi, tol);
+  Poly q;
+  q.degree = 3;
+  q.c[3] = p.c[4];
+  q.c[2] = p.c[3] + x * q.c[3];
+  q.c[1] = p.c[2] + x * q.c[2];
+  q.c[0] = p.c[1] + x * q.c[1];
+  const double M = 1e-3 * scale;
+  if (!bernstein_apart(q, r, M)) return kNaN_poly;
+  const double slope_bound = std::abs(q.c[1]) + 2.0 * std::abs(q.c[2]) * r + 3.0 * std::abs(q.c[3]) * r2;
+  if (!(M * M >= 10.0 * touch * slope_bound)) return kNaN_poly;
+  return x;
+}
+
 // tol: the absolute accuracy wanted for the roots (critical points need less: they only separate
 // the monotone pieces).
 inline int roots_in(const Poly& q, double lo, double hi, double r, double* out, int max_roots, double tol) {
@@ -268,6 +304,13 @@ inline int roots_in(const Poly& q, double lo, double hi, double r, double* out, 
     add(x1);
     if (x2 != x1) add(x2);
     return n;
+  }
+  if (p.degree == 4 && lo == -hi) {
+    const double x = single_root(p, hi, scale, touch, tol);
+    if (!std::isnan(x)) {
+      add(x);
+      return n;
+    }
   }
   // Between consecutive critical points p is monotone: one root at most, where the sign changes.
   const Poly dp = p.derivative();

@@ -1,9 +1,26 @@
 #include "reflexplan/otg/profile.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 
 namespace reflexplan::otg {
+
+namespace {
+
+// std::nextafter towards +inf and towards 0 without the library call for positive finite x (the
+// neighbouring doubles are the neighbouring bit patterns there); the call itself otherwise.
+double next_up(double x) {
+  if (!(x > 0.0) || !std::isfinite(x)) return std::nextafter(x, INFINITY);
+  return std::bit_cast<double>(std::bit_cast<std::uint64_t>(x) + 1);
+}
+double next_down(double x) {
+  if (!(x > 0.0) || !std::isfinite(x)) return std::nextafter(x, 0.0);
+  return std::bit_cast<double>(std::bit_cast<std::uint64_t>(x) - 1);
+}
+
+}  // namespace
 
 void Profile::snap_end(const State& exact) {
   if (count == 0) return;
@@ -16,8 +33,8 @@ void Profile::snap_end(const State& exact) {
   double best_residual = std::abs(a + last.jerk * last.duration);
   double up = last.duration, down = last.duration;
   for (int i = 0; i < 8 && best_residual != 0.0; ++i) {
-    up = std::nextafter(up, INFINITY);
-    down = std::nextafter(down, 0.0);
+    up = next_up(up);
+    down = next_down(down);
     for (double t : {up, down}) {
       const double r = std::abs(a + last.jerk * t);
       if (r < best_residual) {

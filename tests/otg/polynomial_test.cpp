@@ -253,3 +253,36 @@ TEST(OtgClosedForms, ZeroPeakMembersAgreeWithTheSearch) {
     }
   }
 }
+
+// Remainders of short motions (found by the soak, seed 18). (1) Two arcs finish a 0.0073 s motion
+// at 28.57 m/s; fed back and projected onto the phase-synchronized line, the velocity carries 4 ulps
+// of rounding, which moves the arcs' end by 1.04e-9 m through the square root of the 4e-7 m/s
+// change: the remainder is still the velocity change (254 s otherwise). (2) A DOF cruising at its
+// target velocity (equal to 1 ulp) 3e-5 m from its target: the fastest profile is a wiggle at
+// u = -4.6e-4 on a family range of [-2.05, 0], whose product of branch residuals (1e-9) lies far
+// below the fit's resolution there; the family is fitted again next to the range end.
+TEST(OtgClosedForms, RemaindersOfShortMotionsAreFound) {
+  {
+    const DofLimits l{28.72147968966831, -28.72147968966831, 0.5298096920866745, -0.5298096920866745,
+                      0.027655542362625078};
+    Profile p;
+    BlockedIntervals b;
+    ASSERT_TRUE(time_optimal_position({0.0, 28.571999858032434, -1.4031900623439456e-05}, 0.20737244601500185,
+                                      28.571999444688732, l, p, b));
+    // The velocity change alone: -J to u, +J to zero.
+    const double a = -1.4031900623439456e-05, J = l.jerk;
+    const double u = -std::sqrt((a * a + 2 * J * (28.571999858032434 - 28.571999444688732)) / 2);
+    EXPECT_NEAR(p.duration(), (a - 2 * u) / J, 1e-12);
+  }
+  {
+    const DofLimits l{97.46398808458898, -97.46398808458898, 2.0512720448491435, -2.0512720448491435,
+                      0.023024342058690136};
+    const State s{2.5939080413967552, 0.00037056528241561395, 0.0};
+    Profile fast, reference;
+    BlockedIntervals bf, br;
+    ASSERT_TRUE(time_optimal_position(s, 2.5939377317440915, 0.00037056528241561406, l, fast, bf));
+    ASSERT_TRUE(time_optimal_position_by_search(s, 2.5939377317440915, 0.00037056528241561406, l, reference, br));
+    EXPECT_NEAR(fast.duration(), reference.duration(), 1e-9 * reference.duration());
+    EXPECT_LT(fast.duration(), 0.0792);  // the wiggle up first (0.07916 s), not down first (0.08116 s)
+  }
+}

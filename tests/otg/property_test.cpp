@@ -9,11 +9,15 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "reflexplan/otg/calculator.hpp"
 #include "reflexplan/scenarios/otg_check.hpp"
 #include "reflexplan/scenarios/otg_json.hpp"
+#include "reflexplan/scenarios/otg_property.hpp"
+#include "reflexplan/scenarios/otg_random.hpp"
 #include "test_support.hpp"
 
 namespace {
@@ -240,6 +244,38 @@ TEST(OtgProperty, CruiseOnTheLimitIsPreferredToAnEquallyFastDip) {
     first.at_time(t, mid.current_position, mid.current_velocity, mid.current_acceleration);
     const otg::Trajectory rest = otg::calculate(mid);
     EXPECT_NEAR(rest.duration, first.duration - t, 1e-12) << "from t = " << t;
+  }
+}
+
+// Remainders of short motions (found by the soak, seed 18; the single-DOF problems behind them are
+// OtgClosedForms.RemaindersOfShortMotionsAreFound): both whole problems through the soak's checks.
+TEST(OtgProperty, SoakProblemsWithShortRemaindersPass) {
+  for (const auto& [seed, index] : {std::pair<std::uint64_t, std::uint64_t>{18, 125780}, {18, 130736}}) {
+    scenarios::Random r(scenarios::problem_seed(seed, index));
+    const otg::Input in = scenarios::random_problem(Family::edge, r, scenarios::RandomOptions::all());
+    scenarios::PropertyOptions o;
+    o.check.dense_samples = 16;
+    o.consistency_points = 1;
+    EXPECT_EQ(scenarios::check_problem(in, r, o), "") << "seed " << seed << " problem " << index;
+  }
+}
+
+// A DOF cruising exactly on its velocity limit towards its target (found by the soak, seed 12): a
+// wiggle below the limit, within the limit's 1e-9 tolerance, is faster by 2.3e-12 s than the
+// cruise. It is no faster in substance (the tolerance is all it gains): the cruise is kept, whose
+// states a recalculation reproduces (from the wiggle's, a state 6.7e-8 beyond the limit was braked
+// and took 262 s instead of 2 ms).
+TEST(OtgProperty, CruiseOnTheLimitIsPreferredToAWiggleWithinTheTolerance) {
+  const Solved r = solve_line(
+      R"({"dofs":1,"current_position":[3.8527925970114296],"current_velocity":[-90.82891136808011],"current_acceleration":[0],"target_position":[3.3613351914080014],"target_velocity":[-90.82891136808011],"max_velocity":[90.82891136808011],"max_acceleration":[19.559721549785902],"max_jerk":[0.042133820613907864]})");
+  ASSERT_TRUE(r.ok);
+  EXPECT_EQ(r.trajectory.profiles[0].count, 1u);
+  for (double f : {0.2, 0.63, 0.9}) {
+    const double t = f * r.trajectory.duration;
+    otg::Input mid = r.input;
+    r.trajectory.at_time(t, mid.current_position, mid.current_velocity, mid.current_acceleration);
+    const otg::Trajectory rest = otg::calculate(mid);
+    EXPECT_NEAR(rest.duration, r.trajectory.duration - t, 1e-12) << "from t = " << t;
   }
 }
 
