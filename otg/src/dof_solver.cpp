@@ -365,10 +365,11 @@ bool valid_profile(const Profile& p, const Target& target, const DofLimits& l, b
     return toward;
   };
   if (s.acceleration > l.amax + atol_hi || s.acceleration < l.amin - atol_lo) return false;
+  const double jerk_most = l.jerk * (1.0 + 1e-12);
   for (std::size_t k = 0; k < p.count; ++k) {
     const Segment& seg = p.segments[k];
     if (!(seg.duration >= 0.0) || !std::isfinite(seg.duration)) return false;
-    if (std::abs(seg.jerk) > l.jerk * (1.0 + 1e-12)) return false;
+    if (std::abs(seg.jerk) > jerk_most) return false;
     // Velocity extremum inside the segment, where the acceleration crosses zero.
     if (seg.jerk != 0.0) {
       const double tz = -s.acceleration / seg.jerk;
@@ -381,9 +382,11 @@ bool valid_profile(const Profile& p, const Target& target, const DofLimits& l, b
     const double t = seg.duration;
     const double amag = std::max(std::abs(s.acceleration), std::abs(e.acceleration));
     const double vmag = std::max(std::abs(s.velocity), std::abs(e.velocity));
-    a_scale = std::max({a_scale, amag, l.jerk * t});
-    v_scale = std::max({v_scale, vmag, amag * t, l.jerk * t * t});
-    p_scale = std::max({p_scale, std::abs(s.position), std::abs(e.position), vmag * t, amag * t * t});
+    const double jt = l.jerk * t;
+    a_scale = std::max(std::max(a_scale, amag), jt);
+    v_scale = std::max(std::max(v_scale, vmag), std::max(amag * t, jt * t));
+    p_scale = std::max(std::max(std::max(p_scale, std::abs(s.position)), std::abs(e.position)),
+                       std::max(vmag * t, amag * t * t));
     if (std::abs(e.acceleration - stored.acceleration) > 1e-12 * a_scale ||
         std::abs(e.velocity - stored.velocity) > 1e-11 * v_scale ||
         std::abs(e.position - stored.position) > 1e-11 * p_scale) {
@@ -1339,6 +1342,21 @@ Cruise cruise_member(const Step2Context& c, double vc, double* slope = nullptr) 
   return m;
 }
 
+// The second derivative of the cruise family's end position in vc (see family_cruise): each change
+// contributes (|P|/(2J) - D)' = -D' + |P|'/(2J), which is ∓3/(4|P|) for a change without a plateau
+// (|P| = sqrt(J|Δv| + ...), D = 2|P|/J + const) and ∓1/|A| with one at the limit A (D = |Δv|/|A| +
+// const, P fixed): negative for the first change when it goes up, positive for the second when it
+// goes up. Infinite next to a change of zero time (where the family has a kink).
+double cruise_curvature(const Cruise& m) {
+  auto k = [](const VelocityChange& v) {
+    const double p = std::abs(v.peak);
+    return v.t2 > 0.0 ? 1.0 / p : 0.75 / p;
+  };
+  const double c1 = m.first.j1 > 0.0 ? -k(m.first) : k(m.first);
+  const double c2 = m.second.j1 > 0.0 ? k(m.second) : -k(m.second);
+  return c1 + c2;
+}
+
 // Appends the segments of an evaluated member (residual not NaN) to `out`.
 void push_cruise(Profile& out, const Step2Context& c, const Cruise& m) {
   push(out, m.first, m.vc);
@@ -1790,7 +1808,12 @@ bool fixed_time_position(const State& start, double pf, double vf, const DofLimi
     for (int it = 0; it < 12 && std::isfinite(m1.residual) && std::abs(m1.residual) > exact && slope > 0.0; ++it) {
       const double x1 = m1.vc, f1 = m1.residual;
       if (std::abs(f1) <= 2.0 * kEps * std::abs(x1) * slope) break;  // a step below an ulp of vc
-      double x2 = std::clamp(x1 - f1 / slope, l.vmin, l.vmax), s2 = 0.0;
+      // Halley's step where the curvature is known (cubic convergence), else Newton's.
+      double step = f1 / slope;
+      const double curvature = cruise_curvature(m1);
+      const double denominator = 2.0 * slope * slope - f1 * curvature;
+      if (std::isfinite(curvature) && denominator > 0.0) step = 2.0 * f1 * slope / denominator;
+      double x2 = std::clamp(x1 - step, l.vmin, l.vmax), s2 = 0.0;
       Cruise m2 = cruise_member(c, x2, &s2);
       for (int back = 0; back < 8 && std::isnan(m2.residual); ++back) {
         x2 = 0.5 * (x1 + x2);
