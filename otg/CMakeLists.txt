@@ -9,6 +9,8 @@ add_library(reflexplan_otg
 add_library(reflexplan::otg ALIAS reflexplan_otg)
 target_include_directories(reflexplan_otg PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_features(reflexplan_otg PUBLIC cxx_std_20)
-# The solver's sqrt calls need no errno: without it they compile to the instruction alone (same
-# results, no library call on the path of every family evaluation).
-target_compile_options(reflexplan_otg PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-math-errno>)
+# The solver's sqrt calls need no errno: without it they compile to the instruction alone (no
+# library call on the path of every family evaluation); and it reads no floating-point exception
+# flags, so comparisons and selects may be scheduled freely. Neither permits reassociation or
+# contraction: the results are the same bits.
+target_compile_options(reflexplan_otg PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-math-errno -fno-trapping-math>)

@@ -744,7 +744,8 @@ void record_candidate(const Profile& prefix, const Profile& member, double d, Ca
   double duration = prefix.duration();  // summed in the order Profile::duration() sums
   for (std::size_t k = 0; k < member.count; ++k) duration += member.segments[k].duration;
   if (replaces_best(found, duration, prefix.count + member.count)) {
-    found.best = prefix;
+    found.best.reset(prefix.start);  // copying only the segments in use (a Profile is large to copy)
+    append_mirrored(found.best, prefix, 1.0);
     append_mirrored(found.best, member, d);
   }
   if (found.count < Candidates::kMax) found.durations[found.count++] = duration;
