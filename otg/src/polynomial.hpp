@@ -195,17 +195,12 @@ inline double monotone_root(const Poly& p, double a, double b, double fa, double
   return x;
 }
 
-// True when p (degree 3 or 4) stays farther than `margin` from zero on [-r, r]: p lies in the
-// convex hull of its Bernstein coefficients there, and they are all beyond the margin on one side.
-// Most quartics without a root, and most derivatives without one, are rejected by this instead of
-// by locating their critical points.
-inline bool bernstein_apart(const Poly& p, double r, double margin) {
+// The Bernstein coefficients of p (degree 3 or 4) on [-r, r] (with x = r(2t - 1), in t) into b;
+// returns their count. p lies in their convex hull there. (Inlined: on the path of every fit.)
+[[gnu::always_inline]] inline int bernstein_coefficients(const Poly& p, double r, double* b) {
   const double r2 = r * r;
   const double a0 = p.c[0], a1 = p.c[1] * r, a2 = p.c[2] * r2, a3 = p.c[3] * (r2 * r);
-  double b[5];
-  int n;
   if (p.degree == 4) {
-    // With x = r(2t - 1), the Bernstein coefficients of degree 4 in t.
     const double a4 = p.c[4] * (r2 * r2);
     const double even = a0 + a2 + a4, odd = a1 + a3;
     b[0] = even - odd;
@@ -213,15 +208,22 @@ inline bool bernstein_apart(const Poly& p, double r, double margin) {
     b[2] = a0 + a4 - a2 * (1.0 / 3.0);
     b[3] = a0 - a4 + 0.5 * (a1 - a3);
     b[4] = even + odd;
-    n = 5;
-  } else {
-    const double even = a0 + a2, odd = a1 + a3, third = (1.0 / 3.0) * (a1 + a2);
-    b[0] = even - odd;
-    b[1] = a0 + a3 - third;
-    b[2] = a0 - a3 + (1.0 / 3.0) * (a1 - a2);
-    b[3] = even + odd;
-    n = 4;
+    return 5;
   }
+  const double even = a0 + a2, odd = a1 + a3, third = (1.0 / 3.0) * (a1 + a2);
+  b[0] = even - odd;
+  b[1] = a0 + a3 - third;
+  b[2] = a0 - a3 + (1.0 / 3.0) * (a1 - a2);
+  b[3] = even + odd;
+  return 4;
+}
+
+// True when p (degree 3 or 4) stays farther than `margin` from zero on [-r, r]: its Bernstein
+// coefficients there are all beyond the margin on one side. Most quartics without a root, and most
+// derivatives without one, are rejected by this instead of by locating their critical points.
+inline bool bernstein_apart(const Poly& p, double r, double margin) {
+  double b[5];
+  const int n = bernstein_coefficients(p, r, b);
   const bool positive = b[0] > margin;
   if (!positive && !(b[0] < -margin)) return false;
   for (int k = 1; k < n; ++k)
@@ -235,11 +237,8 @@ inline bool bernstein_apart(const Poly& p, double r, double margin) {
 // |q| >= M on [-r, r], a critical point x_c (p' = q + (x - x*)q' = 0) has |x_c - x*| >= M/max|q'|,
 // so |p(x_c)| >= M²/max|q'|: far from touching when that is well above `touch`.
 inline double single_root(const Poly& p, double r, double scale, double touch, double tol) {
-  const double r2 = r * r;
-  const double a0 = p.c[0], a1 = p.c[1] * r, a2 = p.c[2] * r2, a3 = p.c[3] * (r2 * r), a4 = p.c[4] * (r2 * r2);
-  const double even = a0 + a2 + a4, odd = a1 + a3;
-  const double b[5] = {even - odd, a0 - a4 + 0.5 * (a3 - a1), a0 + a4 - a2 * (1.0 / 3.0), a0 - a4 + 0.5 * (a1 - a3),
-                       even + odd};
+  double b[5];
+  bernstein_coefficients(p, r, b);
   int changes = 0;
   for (int k = 0; k < 5; ++k) {
     if (b[k] == 0.0) return kNaN_poly;
@@ -257,7 +256,7 @@ inline double single_root(const Poly& p, double r, double scale, double touch, d
   q.c[0] = p.c[1] + x * q.c[1];
   const double M = 1e-3 * scale;
   if (!bernstein_apart(q, r, M)) return kNaN_poly;
-  const double slope_bound = std::abs(q.c[1]) + 2.0 * std::abs(q.c[2]) * r + 3.0 * std::abs(q.c[3]) * r2;
+  const double slope_bound = std::abs(q.c[1]) + 2.0 * std::abs(q.c[2]) * r + 3.0 * std::abs(q.c[3]) * (r * r);
   if (!(M * M >= 10.0 * touch * slope_bound)) return kNaN_poly;
   return x;
 }
