@@ -1319,11 +1319,6 @@ struct Step2Context {
   DofLimits l;
 };
 
-// Cruise family: velocity change to vc, cruise, velocity change to vf; the cruise fills the time.
-// With `slope` given, the derivative of the end position in vc goes there: writing the end position
-// as p0 + vc·T + the two changes' ∫(v − vc) dt, each change of duration D and peak acceleration P
-// contributes |P|/(2J) − D to it (a plateau's or a peak's growth with vc), so the slope is
-// t4 + (|P1| + |P2|)/(2J) > 0: the family's end position increases with vc.
 // A member of the cruise family, evaluated: its velocity changes, the cruise and the end position
 // residual (NaN when the changes leave no time to cruise).
 struct Cruise {
@@ -1331,6 +1326,11 @@ struct Cruise {
   double vc, t4, residual;
 };
 
+// Cruise family: velocity change to vc, cruise, velocity change to vf; the cruise fills the time.
+// With `slope` given, the derivative of the end position in vc goes there: writing the end position
+// as p0 + vc·T + the two changes' ∫(v − vc) dt, each change of duration D and peak acceleration P
+// contributes |P|/(2J) − D to it (a plateau's or a peak's growth with vc), so the slope is
+// t4 + (|P1| + |P2|)/(2J) > 0: the family's end position increases with vc.
 Cruise cruise_member(const Step2Context& c, double vc, double* slope = nullptr) {
   Cruise m{velocity_change(c.s.velocity, c.s.acceleration, vc, c.l), velocity_change(vc, 0.0, c.vf, c.l), vc, 0.0,
            kNaN};
@@ -1365,6 +1365,7 @@ void push_cruise(Profile& out, const Step2Context& c, const Cruise& m) {
   push(out, m.second, c.vf);
 }
 
+// The cruise family's end position residual at vc, and its segments into `out` when given.
 double family_cruise(const Step2Context& c, double vc, Profile* out, double* slope = nullptr) {
   const Cruise m = cruise_member(c, vc, slope);
   if (out && !std::isnan(m.residual)) push_cruise(*out, c, m);
