@@ -260,11 +260,12 @@ TEST(OtgProperty, SoakProblemsWithShortRemaindersPass) {
   }
 }
 
-// A DOF cruising exactly on its velocity limit towards its target (found by the soak, seed 12): a
-// wiggle below the limit, within the limit's 1e-9 tolerance, is faster by 2.3e-12 s than the
-// cruise. It is no faster in substance (the tolerance is all it gains): the cruise is kept, whose
-// states a recalculation reproduces (from the wiggle's, a state 6.7e-8 beyond the limit was braked
-// and took 262 s instead of 2 ms).
+// A DOF cruising exactly on its velocity limit towards its target (found by the soak, seed 12, with
+// a first version of the finer fit next to the NONE range's end): a wiggle below the limit, within
+// the limit's 1e-9 tolerance, is faster by 2.3e-12 s than the cruise. It is no faster in substance
+// (the tolerance is all it gains), and from its states, beyond the limit, a recalculation braked and
+// took 262 s instead of 2 ms: the cruise must be kept (Step 1 counts candidates within 1e-9 of the
+// duration as equally fast, fewer segments winning; the present fit does not find the wiggle).
 TEST(OtgProperty, CruiseOnTheLimitIsPreferredToAWiggleWithinTheTolerance) {
   const Solved r = solve_line(
       R"({"dofs":1,"current_position":[3.8527925970114296],"current_velocity":[-90.82891136808011],"current_acceleration":[0],"target_position":[3.3613351914080014],"target_velocity":[-90.82891136808011],"max_velocity":[90.82891136808011],"max_acceleration":[19.559721549785902],"max_jerk":[0.042133820613907864]})");
