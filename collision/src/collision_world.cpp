@@ -217,25 +217,34 @@ struct Body {
   Eigen::Isometry3d X_GW = Eigen::Isometry3d::Identity();  // world -> geometry frame at the last query
   Eigen::Isometry3d X_WG = Eigen::Isometry3d::Identity();  // its inverse
 
-  // World-frame box around the bounding shape grown by `pad` (exact for boxes, spheres and
-  // cylinders; FCL's object AABBs are sphere-based and looser when rotated).
-  fcl::AABBd padded_box(double pad) const {
+  // World-frame boxes around the bounding shape grown by `pad` and by `pad2` (exact for boxes,
+  // spheres and cylinders; FCL's object AABBs are sphere-based and looser when rotated). The
+  // half-extents are linear in the padding, h = h0 + pad·g, so both come from one rotation.
+  void padded_boxes(double pad, fcl::AABBd& box, double pad2, fcl::AABBd* box2) const {
     const Eigen::Matrix3d& R = X_WG.linear();
     const Eigen::Vector3d c = X_WG * bound_centre;
-    Eigen::Vector3d h;
+    Eigen::Vector3d h0, g;
     if (bound_kind == 1) {
-      h = Eigen::Vector3d::Constant(bound_half.x() + pad);
+      h0 = Eigen::Vector3d::Constant(bound_half.x());
+      g = Eigen::Vector3d::Ones();
     } else if (bound_kind == 2) {
-      const double r = bound_half.x() + pad, hz = bound_half.z() + pad;
       for (int a = 0; a < 3; ++a) {
-        const double z = std::abs(R(a, 2));
-        h[a] = z * hz + r * std::sqrt(std::max(0.0, 1.0 - z * z));
+        const double z = std::abs(R(a, 2)), radial = std::sqrt(std::max(0.0, 1.0 - z * z));
+        h0[a] = z * bound_half.z() + bound_half.x() * radial;
+        g[a] = z + radial;
       }
     } else {
-      h = R.cwiseAbs() * (bound_half + Eigen::Vector3d::Constant(pad));
+      const Eigen::Matrix3d A = R.cwiseAbs();
+      h0 = A * bound_half;
+      g = A.rowwise().sum();
     }
-    h.array() += 1e-9;  // rounding
-    return fcl::AABBd(c - h, c + h);
+    // Rounding of the rotation and of the sums above.
+    const Eigen::Vector3d h = h0 + pad * g + Eigen::Vector3d::Constant(1e-9 * (1.0 + pad));
+    box = fcl::AABBd(c - h, c + h);
+    if (box2) {
+      const Eigen::Vector3d h2 = h0 + pad2 * g + Eigen::Vector3d::Constant(1e-9 * (1.0 + pad2));
+      *box2 = fcl::AABBd(c - h2, c + h2);
+    }
   }
 
   // Lower bound on the distance from the (unpadded) body to a cube of edge `size` at c_W.
@@ -255,7 +264,11 @@ struct Body {
     }
     return d - 0.5 * std::sqrt(3.0) * size;
   }
-  bool in_self_pair = false;     // some self pair includes this body
+  bool in_self_pair = false;  // some self pair includes this body
+  // World boxes of the padded geometries at the last query, from the bounding shape (exact for
+  // boxes, spheres and cylinders): FCL's own AABBs of rotated objects are sphere-based, looser, and
+  // computing them was a fifth of the time spent placing the bodies.
+  fcl::AABBd env_box, self_box;
   std::unique_ptr<Object> raw;   // unpadded, for clearance and mesh padding by distance
   std::unique_ptr<Object> env;   // grown by padding (== raw for meshes / zero padding)
   std::unique_ptr<Object> self;  // grown by self_padding
@@ -510,13 +523,14 @@ void CollisionWorld::update_poses(std::span<const double> q) {
     const fcl::Transform3d X = X_WL_[static_cast<std::size_t>(b.link)] * b.X_LG;
     b.X_WG = X;
     b.X_GW = X.inverse(Eigen::Isometry);
-    // AABBs only where a query reads them: env (obstacles; == raw for meshes), self for bodies in
-    // a self pair; unpadded ones are computed on demand (clearance, mesh self pairs).
+    // Boxes only where a query reads them: env (map and obstacles), self for bodies in a self pair;
+    // FCL's AABBs only for FCL's octree traversal and, unpadded, on demand (clearance, mesh self
+    // pairs).
     b.raw->setTransform(X);
     if (b.env.get() != b.raw.get()) b.env->setTransform(X);
-    b.env->computeAABB();
+    b.padded_boxes(options_.padding, b.env_box, options_.self_padding, b.in_self_pair ? &b.self_box : nullptr);
+    if (options_.map_traversal == MapTraversal::kFclOcTree) b.env->computeAABB();
     b.self->setTransform(X);
-    if (b.in_self_pair) b.self->computeAABB();
   }
 }
 
@@ -533,7 +547,7 @@ bool self_pair_hit(const Body& a, const Body& b, double self_padding) {
     if (!box.overlap(b.raw->getAABB())) return false;
     return collide(*a.raw, *b.raw) || distance(*a.raw, *b.raw).distance < 2.0 * self_padding;
   }
-  return a.self->getAABB().overlap(b.self->getAABB()) && collide(*a.self, *b.self);
+  return a.self_box.overlap(b.self_box) && collide(*a.self, *b.self);
 }
 
 }  // namespace
@@ -565,7 +579,7 @@ CollisionReport CollisionWorld::check_environment(std::span<const double> q) {
   for (const Body& b : impl_->bodies) {
     if (impl_->map_object) {
       // Broad phase: occupied leaves overlapping the (padded) body box. None -> no contact.
-      const fcl::AABBd box = b.padded_box(pad);
+      const fcl::AABBd& box = b.env_box;
       bool hit = false;
       if (b.is_mesh) {
         // Narrow phase per voxel: mesh vs voxel cube, "distance < padding".
@@ -612,11 +626,9 @@ CollisionReport CollisionWorld::check_environment(std::span<const double> q) {
       if (hit) return {ContactKind::kMap, b.link, -1, -1};
     }
     for (const Obstacle& o : impl_->obstacles) {
-      fcl::AABBd grown = b.env->getAABB();
-      if (b.is_mesh && pad > 0.0) {
-        grown.min_ -= Eigen::Vector3d::Constant(pad);
-        grown.max_ += Eigen::Vector3d::Constant(pad);
-      }
+      // The padded body's box (for meshes: the mesh grown by the padding, which the distance test
+      // below makes its boundary).
+      const fcl::AABBd& grown = b.env_box;
       if (!grown.overlap(o.object->getAABB())) continue;
       bool hit = collide(*b.env, *o.object);
       if (!hit && b.is_mesh && pad > 0.0) hit = distance(*b.raw, *o.object).distance < pad;

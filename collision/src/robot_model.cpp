@@ -22,13 +22,12 @@ std::optional<std::size_t> RobotModel::link_index(const std::string& link_name) 
 
 void RobotModel::set_limits(std::vector<JointLimits> limits) {
   if (limits.size() != dof())
-    throw std::invalid_argument("set_limits: got " + std::to_string(limits.size()) +
-                                " limits for " + std::to_string(dof()) + " joints");
+    throw std::invalid_argument("set_limits: got " + std::to_string(limits.size()) + " limits for " +
+                                std::to_string(dof()) + " joints");
   for (std::size_t i = 0; i < limits.size(); ++i) {
     const JointLimits& l = limits[i];
     const auto finite_pos = [](double v) { return std::isfinite(v) && v > 0.0; };
-    if (!(l.lower <= l.upper) || !finite_pos(l.velocity) || !finite_pos(l.acceleration) ||
-        !finite_pos(l.jerk))
+    if (!(l.lower <= l.upper) || !finite_pos(l.velocity) || !finite_pos(l.acceleration) || !finite_pos(l.jerk))
       throw std::invalid_argument("set_limits: joint '" + dof_names_[i] +
                                   "' needs lower <= upper and finite velocity, acceleration, "
                                   "jerk > 0");
@@ -68,10 +67,14 @@ void RobotModel::apply_limits_file(const std::filesystem::path& path) {
     Entry e;
     for (const auto& kv : n) {
       const std::string key = kv.first.as<std::string>();
-      if (key == "velocity") e.velocity = read_value(kv.second, where, key);
-      else if (key == "acceleration") e.acceleration = read_value(kv.second, where, key);
-      else if (key == "jerk") e.jerk = read_value(kv.second, where, key);
-      else fail(where + " has unknown key '" + key + "' (expected velocity, acceleration, jerk)");
+      if (key == "velocity")
+        e.velocity = read_value(kv.second, where, key);
+      else if (key == "acceleration")
+        e.acceleration = read_value(kv.second, where, key);
+      else if (key == "jerk")
+        e.jerk = read_value(kv.second, where, key);
+      else
+        fail(where + " has unknown key '" + key + "' (expected velocity, acceleration, jerk)");
     }
     return e;
   };
@@ -86,8 +89,7 @@ void RobotModel::apply_limits_file(const std::filesystem::path& path) {
       if (!kv.second.IsMap()) fail("'joints' must be a mapping from joint name to limits");
       for (const auto& j : kv.second) {
         const std::string name = j.first.as<std::string>();
-        if (!dof_index(name))
-          fail("joint '" + name + "' is not an actuated joint of robot '" + name_ + "'");
+        if (!dof_index(name)) fail("joint '" + name + "' is not an actuated joint of robot '" + name_ + "'");
         per_joint[name] = read_entry(j.second, "joint '" + name + "'");
       }
     } else {
@@ -98,17 +100,48 @@ void RobotModel::apply_limits_file(const std::filesystem::path& path) {
   for (std::size_t i = 0; i < limits.size(); ++i) {
     const Entry* e = per_joint.count(dof_names_[i]) ? &per_joint[dof_names_[i]] : nullptr;
     JointLimits& l = limits[i];
-    if (e && e->velocity) l.velocity = *e->velocity;
-    else if (!velocity_from_urdf_[i] && defaults.velocity) l.velocity = *defaults.velocity;
-    if (e && e->acceleration) l.acceleration = *e->acceleration;
-    else if (defaults.acceleration) l.acceleration = *defaults.acceleration;
-    else l.acceleration = defaults_.acceleration_per_velocity * l.velocity;
-    if (e && e->jerk) l.jerk = *e->jerk;
-    else if (defaults.jerk) l.jerk = *defaults.jerk;
-    else l.jerk = defaults_.jerk_per_acceleration * l.acceleration;
+    if (e && e->velocity)
+      l.velocity = *e->velocity;
+    else if (!velocity_from_urdf_[i] && defaults.velocity)
+      l.velocity = *defaults.velocity;
+    if (e && e->acceleration)
+      l.acceleration = *e->acceleration;
+    else if (defaults.acceleration)
+      l.acceleration = *defaults.acceleration;
+    else
+      l.acceleration = defaults_.acceleration_per_velocity * l.velocity;
+    if (e && e->jerk)
+      l.jerk = *e->jerk;
+    else if (defaults.jerk)
+      l.jerk = *defaults.jerk;
+    else
+      l.jerk = defaults_.jerk_per_acceleration * l.acceleration;
   }
   set_limits(std::move(limits));
 }
+
+namespace {
+
+// L ← L·R(axis, angle) for a revolute joint. About the usual axes ±x, ±y, ±z only two columns of
+// L change: 12 multiplications instead of building the rotation and a full product (that was a
+// third of the forward kinematics, which is a sixth of a planner's time).
+void rotate_about(Eigen::Matrix3d& L, const Eigen::Vector3d& axis, double angle) {
+  int k = -1;
+  for (int i = 0; i < 3; ++i)
+    if (axis[i] == 1.0 || axis[i] == -1.0) k = i;
+  if (k < 0 || axis.squaredNorm() != 1.0) {
+    L = L * Eigen::AngleAxisd(angle, axis).toRotationMatrix();
+    return;
+  }
+  // About e_k: e_a -> c·e_a + s·e_b, e_b -> -s·e_a + c·e_b, with (k, a, b) cyclic.
+  const double c = std::cos(angle), s = axis[k] * std::sin(angle);
+  const int a = (k + 1) % 3, b = (k + 2) % 3;
+  const Eigen::Vector3d La = L.col(a), Lb = L.col(b);
+  L.col(a) = c * La + s * Lb;
+  L.col(b) = c * Lb - s * La;
+}
+
+}  // namespace
 
 void RobotModel::forward_kinematics(std::span<const double> q, std::span<Eigen::Isometry3d> X_WL) const {
   assert(q.size() == dof());
@@ -124,16 +157,17 @@ void RobotModel::forward_kinematics(std::span<const double> q, std::span<Eigen::
     if (j.type == JointType::kPrismatic) {
       X_WC.translation() += X_WC.linear() * (value * j.axis);
     } else {
-      X_WC.linear() = X_WC.linear() * Eigen::AngleAxisd(value, j.axis).toRotationMatrix();
+      Eigen::Matrix3d L = X_WC.linear();
+      rotate_about(L, j.axis, value);
+      X_WC.linear() = L;
     }
   }
 }
 
 std::vector<Eigen::Isometry3d> RobotModel::forward_kinematics(std::span<const double> q) const {
   if (q.size() != dof())
-    throw std::invalid_argument("forward_kinematics: q has " + std::to_string(q.size()) +
-                                " values, robot '" + name_ + "' has " + std::to_string(dof()) +
-                                " actuated joints");
+    throw std::invalid_argument("forward_kinematics: q has " + std::to_string(q.size()) + " values, robot '" + name_ +
+                                "' has " + std::to_string(dof()) + " actuated joints");
   std::vector<Eigen::Isometry3d> X(links_.size(), Eigen::Isometry3d::Identity());
   forward_kinematics(q, X);
   return X;
@@ -163,7 +197,8 @@ void RobotModel::compute_motion_bounds() {
       } else if (j.type != JointType::kFixed) {
         coefficient = below;
       }
-      if (j.dof >= 0) motion_bound_[l * n + static_cast<std::size_t>(j.dof)] += coefficient;
+      if (j.dof >= 0)
+        motion_bound_[l * n + static_cast<std::size_t>(j.dof)] += coefficient;
       else if (j.mimic_dof >= 0)
         motion_bound_[l * n + static_cast<std::size_t>(j.mimic_dof)] += std::abs(j.mimic_multiplier) * coefficient;
       below += j.X_PJ.translation().norm() + travel;

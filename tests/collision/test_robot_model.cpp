@@ -19,7 +19,8 @@ const fs::path kSource = REFLEXPLAN_SOURCE_DIR;
 const fs::path kRobots = kSource / "scenarios/robots";
 const fs::path kRosWs = kSource / "tests/collision/data/ros_ws";
 
-Eigen::Vector3d tool_position(const RobotModel& m, const std::vector<double>& q, const std::string& link = "tool_link") {
+Eigen::Vector3d tool_position(const RobotModel& m, const std::vector<double>& q,
+                              const std::string& link = "tool_link") {
   const auto X = m.forward_kinematics(q);
   return X[*m.link_index(link)].translation();
 }
@@ -33,7 +34,8 @@ void expect_near(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double tol 
 TEST(RobotModel, ArmJointOrderAndLimits) {
   const RobotModel arm = RobotModel::from_urdf_file(kRobots / "arm6.urdf");
   ASSERT_EQ(arm.dof(), 6u);
-  const std::vector<std::string> names = {"shoulder_pan", "shoulder_lift", "elbow", "wrist_roll", "wrist_bend", "flange_roll"};
+  const std::vector<std::string> names = {"shoulder_pan", "shoulder_lift", "elbow",
+                                          "wrist_roll",   "wrist_bend",    "flange_roll"};
   EXPECT_EQ(arm.dof_names(), names);
   EXPECT_EQ(arm.link_count(), 8u);
   EXPECT_EQ(arm.links()[0].name, "base_link");
@@ -72,9 +74,10 @@ TEST(ForwardKinematics, ArmMatchesHandComputedPoses) {
   expect_near(tool_position(arm, {0, 0, 0, 0, M_PI / 2, 0}), {0.09, 0, 1.10});
   // Orientation: wrist roll then bend compose as Rz(a) Ry(b).
   const auto X = arm.forward_kinematics(std::vector<double>{0, 0, 0, 0.3, 0.4, 0.5});
-  const Eigen::Matrix3d R = (Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitY()) *
-                             Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitZ()))
-                                .toRotationMatrix();
+  const Eigen::Matrix3d R =
+      (Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitY()) *
+       Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitZ()))
+          .toRotationMatrix();
   EXPECT_NEAR((X[*arm.link_index("tool_link")].linear() - R).norm(), 0.0, 1e-12);
 }
 
@@ -135,7 +138,8 @@ TEST(RobotModel, RealWorldStyleDescription) {
   const fs::path urdf = kRosWs / "src/acme_gripper_bot/urdf/acme_gripper_bot.urdf";
   const RobotModel bot = RobotModel::from_urdf_file(urdf, options);
   // Actuated joints in document order; the mimic finger is not actuated.
-  const std::vector<std::string> names = {"left_wheel_joint", "right_wheel_joint", "gripper_lift_joint", "left_finger_joint"};
+  const std::vector<std::string> names = {"left_wheel_joint", "right_wheel_joint", "gripper_lift_joint",
+                                          "left_finger_joint"};
   EXPECT_EQ(bot.dof_names(), names);
   // Wheels without <limit>: unbounded, documented default velocity.
   EXPECT_TRUE(std::isinf(bot.limits()[0].lower) && std::isinf(bot.limits()[0].upper));
@@ -223,6 +227,52 @@ TEST(MotionBound, BoundsTheTrueDisplacementOfGeometryPoints) {
             }
       }
       for (double t : travelled) ASSERT_LE(t, bound * (1 + 1e-9) + 1e-12) << robot << " trial " << trial;
+    }
+  }
+}
+
+// The forward kinematics rotates about the usual axes (±x, ±y, ±z) by two columns only; every
+// link pose must equal the plain composition X_WP·X_PJ·R(axis, q) (AngleAxis), also for tilted
+// axes, on the shipped robots and on a chain with every kind of axis.
+TEST(ForwardKinematics, AxisAlignedJointsMatchTheGeneralRotation) {
+  std::string chain = R"(<robot name="axes"><link name="l0"/>)";
+  const char* axes[] = {"1 0 0", "0 1 0", "0 0 1", "-1 0 0", "0 -1 0", "0 0 -1", "0.3 -0.5 0.8", "1 1 0"};
+  for (int k = 0; k < 8; ++k) {
+    chain += "<link name=\"l" + std::to_string(k + 1) + "\"/><joint name=\"j" + std::to_string(k) +
+             "\" type=\"revolute\"><parent link=\"l" + std::to_string(k) + "\"/><child link=\"l" +
+             std::to_string(k + 1) + "\"/><origin xyz=\"0.1 0.2 0.3\" rpy=\"0.4 -0.5 0.6\"/><axis xyz=\"" + axes[k] +
+             "\"/><limit lower=\"-3\" upper=\"3\" effort=\"1\" velocity=\"1\"/></joint>";
+  }
+  chain += "</robot>";
+  std::vector<RobotModel> models;
+  models.push_back(RobotModel::from_urdf_string(chain));
+  for (const char* file : {"arm6.urdf", "base.urdf", "drone.urdf", "mobile_manipulator.urdf"})
+    models.push_back(RobotModel::from_urdf_file(kRobots / file));
+  REFLEXPLAN_SEEDED(21);
+  std::mt19937_64 g(seed);
+  std::uniform_real_distribution<double> U(-3.0, 3.0);
+  for (const RobotModel& m : models) {
+    for (int trial = 0; trial < 200; ++trial) {
+      std::vector<double> q(m.dof());
+      for (double& v : q) v = U(g);
+      const auto X = m.forward_kinematics(q);
+      std::vector<Eigen::Isometry3d> ref(m.links().size(), Eigen::Isometry3d::Identity());
+      for (const Joint& j : m.joints()) {
+        Eigen::Isometry3d Xc = ref[static_cast<std::size_t>(j.parent_link)] * j.X_PJ;
+        if (j.type != JointType::kFixed) {
+          const double v = j.dof >= 0 ? q[static_cast<std::size_t>(j.dof)]
+                                      : j.mimic_multiplier * q[static_cast<std::size_t>(j.mimic_dof)] + j.mimic_offset;
+          if (j.type == JointType::kPrismatic) {
+            Xc.translation() += Xc.linear() * (v * j.axis);
+          } else {
+            Xc.linear() = Xc.linear() * Eigen::AngleAxisd(v, j.axis).toRotationMatrix();
+          }
+        }
+        ref[static_cast<std::size_t>(j.child_link)] = Xc;
+      }
+      for (std::size_t l = 0; l < ref.size(); ++l)
+        ASSERT_NEAR((X[l].matrix() - ref[l].matrix()).norm(), 0.0, 1e-12)
+            << m.name() << " link " << l << " trial " << trial;
     }
   }
 }
