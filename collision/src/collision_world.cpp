@@ -223,27 +223,32 @@ struct Body {
   void padded_boxes(double pad, fcl::AABBd& box, double pad2, fcl::AABBd* box2) const {
     const Eigen::Matrix3d& R = X_WG.linear();
     const Eigen::Vector3d c = X_WG * bound_centre;
-    Eigen::Vector3d h0, g;
-    if (bound_kind == 1) {
-      h0 = Eigen::Vector3d::Constant(bound_half.x());
-      g = Eigen::Vector3d::Ones();
-    } else if (bound_kind == 2) {
-      for (int a = 0; a < 3; ++a) {
-        const double z = std::abs(R(a, 2)), radial = std::sqrt(std::max(0.0, 1.0 - z * z));
-        h0[a] = z * bound_half.z() + bound_half.x() * radial;
-        g[a] = z + radial;
+    double h0[3], g[3];
+    for (int a = 0; a < 3; ++a) {
+      const double r0 = std::abs(R(a, 0)), r1 = std::abs(R(a, 1)), r2 = std::abs(R(a, 2));
+      if (bound_kind == 1) {
+        h0[a] = bound_half.x();
+        g[a] = 1.0;
+      } else if (bound_kind == 2) {
+        const double radial = std::sqrt(std::max(0.0, 1.0 - r2 * r2));
+        h0[a] = r2 * bound_half.z() + bound_half.x() * radial;
+        g[a] = r2 + radial;
+      } else {
+        h0[a] = r0 * bound_half.x() + r1 * bound_half.y() + r2 * bound_half.z();
+        g[a] = r0 + r1 + r2;
       }
-    } else {
-      const Eigen::Matrix3d A = R.cwiseAbs();
-      h0 = A * bound_half;
-      g = A.rowwise().sum();
     }
     // Rounding of the rotation and of the sums above.
-    const Eigen::Vector3d h = h0 + pad * g + Eigen::Vector3d::Constant(1e-9 * (1.0 + pad));
-    box = fcl::AABBd(c - h, c + h);
-    if (box2) {
-      const Eigen::Vector3d h2 = h0 + pad2 * g + Eigen::Vector3d::Constant(1e-9 * (1.0 + pad2));
-      *box2 = fcl::AABBd(c - h2, c + h2);
+    const double m = 1e-9 * (1.0 + pad), m2 = 1e-9 * (1.0 + pad2);
+    for (int a = 0; a < 3; ++a) {
+      const double h = h0[a] + pad * g[a] + m;
+      box.min_[a] = c[a] - h;
+      box.max_[a] = c[a] + h;
+      if (box2) {
+        const double h2 = h0[a] + pad2 * g[a] + m2;
+        box2->min_[a] = c[a] - h2;
+        box2->max_[a] = c[a] + h2;
+      }
     }
   }
 
