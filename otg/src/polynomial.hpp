@@ -164,7 +164,8 @@ bool fit_polynomial(F&& f, int degree, Poly& p, double* ends = nullptr) {
 
 namespace poly_detail {
 
-inline constexpr double kNaN_poly = std::numeric_limits<double>::quiet_NaN();
+// single_root's answer when it cannot prove a single root (NaN).
+inline constexpr double kNoSingleRoot = std::numeric_limits<double>::quiet_NaN();
 
 // Ascending order of a few values (insertion sort: no library call for at most seven).
 inline void sort_small(double* x, int n) {
@@ -241,12 +242,12 @@ inline double single_root(const Poly& p, double r, double scale, double touch, d
   bernstein_coefficients(p, r, b);
   int changes = 0;
   for (int k = 0; k < 5; ++k) {
-    if (b[k] == 0.0) return kNaN_poly;
+    if (b[k] == 0.0) return kNoSingleRoot;
     if (k > 0) changes += (b[k] > 0.0) != (b[k - 1] > 0.0);
   }
-  if (changes != 1) return kNaN_poly;
+  if (changes != 1) return kNoSingleRoot;
   const double f_lo = p(-r), f_hi = p(r);
-  if (!(f_lo != 0.0 && f_hi != 0.0 && (f_lo > 0.0) != (f_hi > 0.0))) return kNaN_poly;
+  if (!(f_lo != 0.0 && f_hi != 0.0 && (f_lo > 0.0) != (f_hi > 0.0))) return kNoSingleRoot;
   const double x = monotone_root(p, -r, r, f_lo, f_hi, tol);
   Poly q;
   q.degree = 3;
@@ -255,9 +256,9 @@ inline double single_root(const Poly& p, double r, double scale, double touch, d
   q.c[1] = p.c[2] + x * q.c[2];
   q.c[0] = p.c[1] + x * q.c[1];
   const double M = 1e-3 * scale;
-  if (!bernstein_apart(q, r, M)) return kNaN_poly;
+  if (!bernstein_apart(q, r, M)) return kNoSingleRoot;
   const double slope_bound = std::abs(q.c[1]) + 2.0 * std::abs(q.c[2]) * r + 3.0 * std::abs(q.c[3]) * (r * r);
-  if (!(M * M >= 10.0 * touch * slope_bound)) return kNaN_poly;
+  if (!(M * M >= 10.0 * touch * slope_bound)) return kNoSingleRoot;
   return x;
 }
 
