@@ -122,23 +122,23 @@ void RobotModel::apply_limits_file(const std::filesystem::path& path) {
 
 namespace {
 
-// L ← L·R(axis, angle) for a revolute joint. About the usual axes ±x, ±y, ±z only two columns of
-// L change: 12 multiplications instead of building the rotation and a full product (that was a
-// third of the forward kinematics, which is a sixth of a planner's time).
-void rotate_about(Eigen::Matrix3d& L, const Eigen::Vector3d& axis, double angle) {
+// X.linear() ← X.linear()·R(axis, angle) for a revolute joint. About the usual axes ±x, ±y, ±z only
+// two columns change: 12 multiplications instead of building the rotation and a full product (that
+// was a third of the forward kinematics, which is a sixth of a planner's time).
+void rotate_about(Eigen::Isometry3d& X, const Eigen::Vector3d& axis, double angle) {
   int k = -1;
   for (int i = 0; i < 3; ++i)
     if (axis[i] == 1.0 || axis[i] == -1.0) k = i;
   if (k < 0 || axis.squaredNorm() != 1.0) {
-    L = L * Eigen::AngleAxisd(angle, axis).toRotationMatrix();
+    X.linear() = X.linear() * Eigen::AngleAxisd(angle, axis).toRotationMatrix();
     return;
   }
   // About e_k: e_a -> c·e_a + s·e_b, e_b -> -s·e_a + c·e_b, with (k, a, b) cyclic.
   const double c = std::cos(angle), s = axis[k] * std::sin(angle);
   const int a = (k + 1) % 3, b = (k + 2) % 3;
-  const Eigen::Vector3d La = L.col(a), Lb = L.col(b);
-  L.col(a) = c * La + s * Lb;
-  L.col(b) = c * Lb - s * La;
+  const Eigen::Vector3d La = X.linear().col(a), Lb = X.linear().col(b);
+  X.linear().col(a) = c * La + s * Lb;
+  X.linear().col(b) = c * Lb - s * La;
 }
 
 }  // namespace
@@ -157,9 +157,7 @@ void RobotModel::forward_kinematics(std::span<const double> q, std::span<Eigen::
     if (j.type == JointType::kPrismatic) {
       X_WC.translation() += X_WC.linear() * (value * j.axis);
     } else {
-      Eigen::Matrix3d L = X_WC.linear();
-      rotate_about(L, j.axis, value);
-      X_WC.linear() = L;
+      rotate_about(X_WC, j.axis, value);
     }
   }
 }

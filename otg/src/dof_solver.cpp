@@ -980,8 +980,8 @@ int polynomial_roots(Raw&& raw, int degree, double lo, double hi, double* roots,
 // formal branch far from the solutions is evaluated from positions 1e9 times larger than itself),
 // and the remainder of a motion (a member next to hi, where the family's accelerations vanish) can
 // have residuals far below that: a 3e-5 m wiggle at u = -4.6e-4 on [-2.05, 0] has a product of 1e-9
-// against values of 1 at u = -2. While raw at hi is that small against the largest value fitted,
-// the part next to hi (1/64 of the interval) is fitted again on its own. The coarser fits' roots are
+// against values of 1 at u = -2. While the fitted value at hi is below 1e-3 of the largest value
+// fitted, the part next to hi (1/64 of the interval) is fitted again on its own. The coarser fits' roots are
 // kept as well: next to a family boundary a root that rounding misplaces can still polish into the
 // valid member on the boundary, where the exact root of the product lies just outside the family.
 // Ascending, at most kMaxGradedRoots.
@@ -1366,8 +1366,8 @@ void push_cruise(Profile& out, const Step2Context& c, const Cruise& m) {
 }
 
 // The cruise family's end position residual at vc, and its segments into `out` when given.
-double family_cruise(const Step2Context& c, double vc, Profile* out, double* slope = nullptr) {
-  const Cruise m = cruise_member(c, vc, slope);
+double family_cruise(const Step2Context& c, double vc, Profile* out) {
+  const Cruise m = cruise_member(c, vc);
   if (out && !std::isnan(m.residual)) push_cruise(*out, c, m);
   return m.residual;
 }
@@ -1799,10 +1799,11 @@ bool fixed_time_position(const State& start, double pf, double vf, const DofLimi
   };
 
   {
-    // Most synchronized DOFs cruise at about their average velocity: Newton steps on the cruise
-    // family from there (its slope in closed form, see family_cruise) usually end on a valid member
-    // before any search, until the residual is at the rounding of the positions. A step into the
-    // velocities without a cruise (NaN) is halved back towards the last member.
+    // Most synchronized DOFs cruise at about their average velocity: Halley steps on the cruise
+    // family from there (its slope and curvature in closed form, see cruise_member and
+    // cruise_curvature) usually end on a valid member before any search, until the residual is at
+    // the rounding of the positions. A step into the velocities without a cruise (NaN) is halved
+    // back towards the last member.
     const Step2Context c{s, pf, vf, Tm, l};
     double slope = 0.0;
     Cruise m1 = cruise_member(c, std::clamp((pf - s.position) / std::max(Tm, 1e-300), l.vmin, l.vmax), &slope);
@@ -1829,18 +1830,13 @@ bool fixed_time_position(const State& start, double pf, double vf, const DofLimi
     // the exact member elsewhere; a trajectory that ends off its target by more than rounding is not
     // reproduced by a recalculation from its own states (criterion iv).
     if (std::abs(m1.residual) <= 1e-13 * std::max({1.0, std::abs(pf), std::abs(s.position)})) {
-      if (brake_segments == 0) {
-        // Built in place (the usual case: no brake): the output is the member.
-        profile.reset(s);
-        push_cruise(profile, c, m1);
-        if (consider(profile, 1.0)) return true;
-        profile.reset(start);
-      } else {
-        Profile m;
-        m.reset(c.s);
-        push_cruise(m, c, m1);
-        if (consider(m, 1.0)) return true;
-      }
+      // Built in place in the usual case (no brake): the output is the member.
+      Deferred<Profile> separate;
+      Profile& m = brake_segments == 0 ? profile : separate.get();
+      m.reset(s);
+      push_cruise(m, c, m1);
+      if (consider(m, 1.0)) return true;
+      if (&m == &profile) profile.reset(start);
     }
   }
   for (double d : {+1.0, -1.0}) {
