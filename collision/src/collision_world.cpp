@@ -74,18 +74,21 @@ bool for_occupied_leaves(const octomap::OcTree& tree, const octomap::OcTreeNode*
   if (!tree.nodeHasChildren(node)) return f(centre, size);
   if (skip(centre, size)) return false;
   const double q = 0.5 * h;
-  // Only the octants the box reaches (child i has the high half of axis a when bit a is set).
-  unsigned low = 0, high = 0;
+  // Only the octants the box reaches (child i has the high half of axis a when bit a is set), in
+  // ascending order: per axis from the low half (if reached) to the high half (if reached).
+  unsigned first[3], last[3];
   for (int a = 0; a < 3; ++a) {
-    if (lo[a] <= centre[a]) low |= 1u << a;
-    if (hi[a] >= centre[a]) high |= 1u << a;
+    first[a] = lo[a] <= centre[a] ? 0u : 1u;
+    last[a] = hi[a] >= centre[a] ? 1u : 0u;
   }
-  for (unsigned i = 0; i < 8; ++i) {
-    if ((i & ~high) != 0 || (~i & 7u & ~low) != 0) continue;
-    if (!tree.nodeChildExists(node, i)) continue;
-    const Eigen::Vector3d c = centre + Eigen::Vector3d(i & 1 ? q : -q, i & 2 ? q : -q, i & 4 ? q : -q);
-    if (for_occupied_leaves(tree, tree.getNodeChild(node, i), c, h, lo, hi, f, skip)) return true;
-  }
+  for (unsigned z = first[2]; z <= last[2]; ++z)
+    for (unsigned y = first[1]; y <= last[1]; ++y)
+      for (unsigned x = first[0]; x <= last[0]; ++x) {
+        const unsigned i = x | y << 1 | z << 2;
+        if (!tree.nodeChildExists(node, i)) continue;
+        const Eigen::Vector3d c = centre + Eigen::Vector3d(x ? q : -q, y ? q : -q, z ? q : -q);
+        if (for_occupied_leaves(tree, tree.getNodeChild(node, i), c, h, lo, hi, f, skip)) return true;
+      }
   return false;
 }
 
@@ -136,66 +139,93 @@ bool for_occupied_leaves(const octomap::OcTree& tree, const Eigen::Vector3d& lo,
   return for_occupied_leaves(tree, lo, hi, f, [](const Eigen::Vector3d&, double) { return false; });
 }
 
-// Broad phase of box queries against one octree: a dense bit grid of blocks (4 x 4 x 4 finest
-// voxels) over the occupied extent, set where an occupied leaf overlaps the block. A box that
-// overlaps no set block overlaps no occupied leaf (floor is monotone, so closed-interval overlap
-// carries over to the block indices), and the octree need not be descended. Built on demand.
+// Broad phase of box queries against one octree: a dense grid of blocks (4 x 4 x 4 finest voxels)
+// over the occupied extent, a block set where an occupied leaf overlaps it. A box that overlaps no
+// set block overlaps no occupied leaf: block indices are floor((x - origin) · (1 / block)), monotone
+// in x, so closed-interval overlap carries over to them; leaves are widened by far more than the
+// rounding of their float coordinates. Stored as 3D prefix sums of the set blocks, so a query reads
+// eight sums instead of scanning its blocks. Built on demand.
 class BlockMask {
  public:
-  explicit BlockMask(const octomap::OcTree& tree) : block_(4.0 * tree.getResolution()) {
-    std::vector<Eigen::Vector4d> leaves;
+  explicit BlockMask(const octomap::OcTree& tree) : block_(4.0 * tree.getResolution()), per_block_(1.0 / block_) {
+    std::vector<Eigen::Vector3d> leaf_lo, leaf_hi;
     Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
     for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
       if (!tree.isNodeOccupied(*it)) continue;
       const octomap::point3d c = it.getCoordinate();
-      const double h = 0.5 * it.getSize();
-      leaves.emplace_back(c.x(), c.y(), c.z(), h);
-      lo = lo.cwiseMin(Eigen::Vector3d(c.x() - h, c.y() - h, c.z() - h));
-      hi = hi.cwiseMax(Eigen::Vector3d(c.x() + h, c.y() + h, c.z() + h));
+      const Eigen::Vector3d centre(c.x(), c.y(), c.z());
+      const Eigen::Vector3d h =
+          Eigen::Vector3d::Constant(0.5 * it.getSize()) + 1e-6 * (Eigen::Vector3d::Ones() + centre.cwiseAbs());
+      leaf_lo.emplace_back(centre - h);
+      leaf_hi.emplace_back(centre + h);
+      lo = lo.cwiseMin(leaf_lo.back());
+      hi = hi.cwiseMax(leaf_hi.back());
     }
-    if (leaves.empty()) return;
+    if (leaf_lo.empty()) return;
     origin_ = lo;
-    for (int a = 0; a < 3; ++a) n_[a] = static_cast<int>(std::floor((hi[a] - lo[a]) / block_)) + 1;
-    bits_.assign(static_cast<std::size_t>(n_[0]) * n_[1] * n_[2], 0);
-    for (const Eigen::Vector4d& l : leaves) {
+    for (int a = 0; a < 3; ++a) n_[a] = static_cast<int>((hi[a] - lo[a]) * per_block_) + 1;
+    std::vector<unsigned char> set(static_cast<std::size_t>(n_[0]) * n_[1] * n_[2], 0);
+    for (std::size_t k = 0; k < leaf_lo.size(); ++k) {
       int b0[3], b1[3];
-      const Eigen::Vector3d h = Eigen::Vector3d::Constant(l[3]);
-      if (!range(l.head<3>() - h, l.head<3>() + h, b0, b1)) continue;
+      if (!range(leaf_lo[k], leaf_hi[k], b0, b1)) continue;
       for (int z = b0[2]; z <= b1[2]; ++z)
         for (int y = b0[1]; y <= b1[1]; ++y)
-          for (int x = b0[0]; x <= b1[0]; ++x) bits_[index(x, y, z)] = 1;
+          for (int x = b0[0]; x <= b1[0]; ++x)
+            set[(static_cast<std::size_t>(z) * n_[1] + static_cast<std::size_t>(y)) * n_[0] +
+                static_cast<std::size_t>(x)] = 1;
     }
+    // sums_ at (x, y, z): set blocks with indices below x, y and z.
+    sums_.assign(static_cast<std::size_t>(n_[0] + 1) * (n_[1] + 1) * (n_[2] + 1), 0);
+    for (int z = 1; z <= n_[2]; ++z)
+      for (int y = 1; y <= n_[1]; ++y)
+        for (int x = 1; x <= n_[0]; ++x) {
+          const std::uint32_t own =
+              set[(static_cast<std::size_t>(z - 1) * n_[1] + static_cast<std::size_t>(y - 1)) * n_[0] +
+                  static_cast<std::size_t>(x - 1)];
+          sums_[index(x, y, z)] = own + sums_[index(x - 1, y, z)] + sums_[index(x, y - 1, z)] +
+                                  sums_[index(x, y, z - 1)] - sums_[index(x - 1, y - 1, z)] -
+                                  sums_[index(x - 1, y, z - 1)] - sums_[index(x, y - 1, z - 1)] +
+                                  sums_[index(x - 1, y - 1, z - 1)];
+        }
   }
   // False when no occupied leaf overlaps the closed box [lo, hi].
   bool any(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) const {
     int b0[3], b1[3];
-    if (bits_.empty() || !range(lo, hi, b0, b1)) return false;
-    for (int z = b0[2]; z <= b1[2]; ++z)
-      for (int y = b0[1]; y <= b1[1]; ++y)
-        for (int x = b0[0]; x <= b1[0]; ++x)
-          if (bits_[index(x, y, z)]) return true;
-    return false;
+    if (sums_.empty() || !range(lo, hi, b0, b1)) return false;
+    const int x0 = b0[0], y0 = b0[1], z0 = b0[2], x1 = b1[0] + 1, y1 = b1[1] + 1, z1 = b1[2] + 1;
+    // Inclusion-exclusion; unsigned wrap-around cancels.
+    const std::uint32_t count = sums_[index(x1, y1, z1)] - sums_[index(x0, y1, z1)] - sums_[index(x1, y0, z1)] -
+                                sums_[index(x1, y1, z0)] + sums_[index(x0, y0, z1)] + sums_[index(x0, y1, z0)] +
+                                sums_[index(x1, y0, z0)] - sums_[index(x0, y0, z0)];
+    return count != 0;
   }
 
  private:
   std::size_t index(int x, int y, int z) const {
-    return (static_cast<std::size_t>(z) * n_[1] + static_cast<std::size_t>(y)) * n_[0] + static_cast<std::size_t>(x);
+    return (static_cast<std::size_t>(z) * (n_[1] + 1) + static_cast<std::size_t>(y)) * (n_[0] + 1) +
+           static_cast<std::size_t>(x);
   }
-  // Blocks overlapping [lo, hi], clamped to the grid; false when none.
+  // Blocks overlapping [lo, hi], clamped to the grid; false when none. The conversions truncate,
+  // which is floor on [0, n).
   bool range(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, int b0[3], int b1[3]) const {
     for (int a = 0; a < 3; ++a) {
-      const double l = std::floor((lo[a] - origin_[a]) / block_), u = std::floor((hi[a] - origin_[a]) / block_);
-      if (!(u >= 0.0) || !(l <= n_[a] - 1.0)) return false;
-      b0[a] = static_cast<int>(std::max(l, 0.0));
-      b1[a] = static_cast<int>(std::min(u, n_[a] - 1.0));
+      const double l = (lo[a] - origin_[a]) * per_block_, u = (hi[a] - origin_[a]) * per_block_;
+      if (!(u >= 0.0) || !(l < n_[a])) return false;
+      b0[a] = l > 0.0 ? static_cast<int>(l) : 0;
+      b1[a] = u < n_[a] ? static_cast<int>(u) : n_[a] - 1;
     }
     return true;
   }
-  double block_;
+  double block_, per_block_;
   Eigen::Vector3d origin_ = Eigen::Vector3d::Zero();
   int n_[3] = {0, 0, 0};
-  std::vector<char> bits_;
+  std::vector<std::uint32_t> sums_;
 };
+
+// fcl::AABB::overlap, inline (FCL's is out of line).
+bool overlap(const fcl::AABBd& a, const fcl::AABBd& b) {
+  return !(a.min_.array() > b.max_.array()).any() && !(a.max_.array() < b.min_.array()).any();
+}
 
 double aabb_distance(const fcl::AABBd& a, const Eigen::Vector3d& c, double h) {
   const Eigen::Vector3d gap = (a.min_.array() - (c.array() + h)).max((c.array() - h) - a.max_.array()).max(0.0);
@@ -208,14 +238,48 @@ double aabb_distance(const fcl::AABBd& a, const Eigen::Vector3d& c, double h) {
 struct Body {
   int link;
   Eigen::Isometry3d X_LG;
+  bool X_LG_translation_only = false;  // X_LG has no rotation
   bool is_mesh;
   // Bounding shape in the geometry frame G for cheap distance lower bounds:
   // kind 0 box (centre, half), 1 sphere (radius = half.x), 2 cylinder (radius half.x, half length half.z).
   int bound_kind = 0;
   Eigen::Vector3d bound_centre = Eigen::Vector3d::Zero();
   Eigen::Vector3d bound_half = Eigen::Vector3d::Zero();
-  Eigen::Isometry3d X_GW = Eigen::Isometry3d::Identity();  // world -> geometry frame at the last query
-  Eigen::Isometry3d X_WG = Eigen::Isometry3d::Identity();  // its inverse
+  Eigen::Isometry3d X_WG = Eigen::Isometry3d::Identity();  // geometry frame in the world at the last query
+
+  // Only the narrow phase reads the inverse pose and the FCL objects' poses, so they are computed
+  // on first use after a query placed the body.
+  mutable Eigen::Isometry3d X_GW_cached = Eigen::Isometry3d::Identity();
+  mutable bool X_GW_current = false;
+  mutable bool objects_placed = false;
+  const Eigen::Isometry3d& X_GW() const {
+    if (!X_GW_current) {
+      X_GW_cached = X_WG.inverse(Eigen::Isometry);
+      X_GW_current = true;
+    }
+    return X_GW_cached;
+  }
+  // The FCL objects at X_WG; call before any FCL query with raw, env or self.
+  const Body& placed() const {
+    if (!objects_placed) {
+      raw->setTransform(X_WG);
+      env->setTransform(X_WG);
+      self->setTransform(X_WG);
+      objects_placed = true;
+    }
+    return *this;
+  }
+  void place(const Eigen::Isometry3d& X_WL) {
+    if (X_LG_translation_only) {
+      // X_WL·X_LG without the product by an identity rotation (see forward_kinematics).
+      X_WG.linear() = X_WL.linear();
+      X_WG.translation() = X_WL.linear() * X_LG.translation() + X_WL.translation();
+    } else {
+      X_WG = X_WL * X_LG;
+    }
+    X_GW_current = false;
+    objects_placed = false;
+  }
 
   // World-frame boxes around the bounding shape grown by `pad` and by `pad2` (exact for boxes,
   // spheres and cylinders; FCL's object AABBs are sphere-based and looser when rotated). The
@@ -254,7 +318,7 @@ struct Body {
 
   // Lower bound on the distance from the (unpadded) body to a cube of edge `size` at c_W.
   double distance_lower_bound(const Eigen::Vector3d& c_W, double size) const {
-    const Eigen::Vector3d p = X_GW * c_W - bound_centre;
+    const Eigen::Vector3d p = X_GW() * c_W - bound_centre;
     double d;
     if (bound_kind == 1) {
       d = p.norm() - bound_half.x();
@@ -363,6 +427,7 @@ CollisionWorld::CollisionWorld(std::shared_ptr<const RobotModel> model, const Co
       Body b;
       b.link = static_cast<int>(l);
       b.X_LG = c.X_LG;
+      b.X_LG_translation_only = c.X_LG.linear() == Eigen::Matrix3d::Identity();
       b.is_mesh = std::holds_alternative<MeshGeometry>(c.geometry);
       if (const auto* box = std::get_if<BoxGeometry>(&c.geometry)) {
         b.bound_half = 0.5 * box->size;
@@ -430,7 +495,7 @@ CollisionWorld::CollisionWorld(std::shared_ptr<const RobotModel> model, const Co
         const Body& b = impl_->bodies[static_cast<std::size_t>(k)];
         const std::size_t key = static_cast<std::size_t>(a.link) * n + static_cast<std::size_t>(b.link);
         if (pair_hit[key]) continue;
-        if (collide(*a.self, *b.self)) pair_hit[key] = true;
+        if (collide(*a.placed().self, *b.placed().self)) pair_hit[key] = true;
       }
       for (std::size_t key = 0; key < n * n; ++key) hits[key] += pair_hit[key] ? 1 : 0;
     }
@@ -525,17 +590,12 @@ void CollisionWorld::update_poses(std::span<const double> q) {
                                 model_->name() + "' has " + std::to_string(model_->dof()) + " actuated joints");
   model_->forward_kinematics(q, X_WL_);
   for (Body& b : impl_->bodies) {
-    const fcl::Transform3d X = X_WL_[static_cast<std::size_t>(b.link)] * b.X_LG;
-    b.X_WG = X;
-    b.X_GW = X.inverse(Eigen::Isometry);
+    b.place(X_WL_[static_cast<std::size_t>(b.link)]);
     // Boxes only where a query reads them: env (map and obstacles), self for bodies in a self pair;
     // FCL's AABBs only for FCL's octree traversal and, unpadded, on demand (clearance, mesh self
     // pairs).
-    b.raw->setTransform(X);
-    if (b.env.get() != b.raw.get()) b.env->setTransform(X);
     b.padded_boxes(options_.padding, b.env_box, options_.self_padding, b.in_self_pair ? &b.self_box : nullptr);
-    if (options_.map_traversal == MapTraversal::kFclOcTree) b.env->computeAABB();
-    b.self->setTransform(X);
+    if (options_.map_traversal == MapTraversal::kFclOcTree) b.placed().env->computeAABB();
   }
 }
 
@@ -544,15 +604,17 @@ namespace {
 // Self-collision test of two bodies with the world's self padding.
 bool self_pair_hit(const Body& a, const Body& b, double self_padding) {
   if ((a.is_mesh || b.is_mesh) && self_padding > 0.0) {
+    a.placed();
+    b.placed();
     a.raw->computeAABB();
     b.raw->computeAABB();
     fcl::AABBd box = a.raw->getAABB();
     box.min_ -= Eigen::Vector3d::Constant(2.0 * self_padding);
     box.max_ += Eigen::Vector3d::Constant(2.0 * self_padding);
-    if (!box.overlap(b.raw->getAABB())) return false;
+    if (!overlap(box, b.raw->getAABB())) return false;
     return collide(*a.raw, *b.raw) || distance(*a.raw, *b.raw).distance < 2.0 * self_padding;
   }
-  return a.self_box.overlap(b.self_box) && collide(*a.self, *b.self);
+  return overlap(a.self_box, b.self_box) && collide(*a.placed().self, *b.placed().self);
 }
 
 }  // namespace
@@ -603,6 +665,7 @@ CollisionReport CollisionWorld::check_environment(std::span<const double> q) {
               const double lb = b.distance_lower_bound(c, size);
               return !(lb < pad || (pad == 0.0 && lb <= 0.0));
             });
+        b.placed();
         for (const auto& cand : impl_->candidates)
           if (collide(*b.raw, impl_->place_voxel(cand.second.head<3>(), cand.second[3]))) {
             hit = true;
@@ -616,7 +679,7 @@ CollisionReport CollisionWorld::check_environment(std::span<const double> q) {
             }
       } else if (options_.map_traversal == MapTraversal::kFclOcTree) {
         if (for_occupied_leaves(*impl_->tree, box.min_, box.max_, [](const Eigen::Vector3d&, double) { return true; }))
-          hit = collide(*b.env, *impl_->map_object);  // FCL's own octree traversal (OBB culling)
+          hit = collide(*b.placed().env, *impl_->map_object);  // FCL's own octree traversal (OBB culling)
       } else {
         // Narrow phase per voxel: cull by the body's own bounding shape, then FCL shape vs cube.
         // Inner nodes are culled by the same bound (it holds for any cube).
@@ -624,7 +687,7 @@ CollisionReport CollisionWorld::check_environment(std::span<const double> q) {
         hit = impl_->occupied_leaves(
             box.min_, box.max_,
             [&](const Eigen::Vector3d& c, double size) {
-              return !far(c, size) && collide(*b.env, impl_->place_voxel(c, size));
+              return !far(c, size) && collide(*b.placed().env, impl_->place_voxel(c, size));
             },
             far);
       }
@@ -634,7 +697,8 @@ CollisionReport CollisionWorld::check_environment(std::span<const double> q) {
       // The padded body's box (for meshes: the mesh grown by the padding, which the distance test
       // below makes its boundary).
       const fcl::AABBd& grown = b.env_box;
-      if (!grown.overlap(o.object->getAABB())) continue;
+      if (!overlap(grown, o.object->getAABB())) continue;
+      b.placed();
       bool hit = collide(*b.env, *o.object);
       if (!hit && b.is_mesh && pad > 0.0) hit = distance(*b.raw, *o.object).distance < pad;
       if (hit) return {ContactKind::kObstacle, b.link, -1, o.id};
@@ -645,7 +709,7 @@ CollisionReport CollisionWorld::check_environment(std::span<const double> q) {
 
 Clearance CollisionWorld::clearance(std::span<const double> q) {
   update_poses(q);
-  for (Body& b : impl_->bodies) b.raw->computeAABB();
+  for (Body& b : impl_->bodies) b.placed().raw->computeAABB();
   Clearance best;
   best.distance = std::numeric_limits<double>::infinity();
   const auto consider = [&](const Body& b, const Object& env, int obstacle) {

@@ -122,19 +122,11 @@ void RobotModel::apply_limits_file(const std::filesystem::path& path) {
 
 namespace {
 
-// X.linear() ← X.linear()·R(axis, angle) for a revolute joint. About the usual axes ±x, ±y, ±z only
-// two columns change: 12 multiplications instead of building the rotation and a full product (that
-// was a third of the forward kinematics, which is a sixth of a planner's time).
-void rotate_about(Eigen::Isometry3d& X, const Eigen::Vector3d& axis, double angle) {
-  int k = -1;
-  for (int i = 0; i < 3; ++i)
-    if (axis[i] == 1.0 || axis[i] == -1.0) k = i;
-  if (k < 0 || axis.squaredNorm() != 1.0) {
-    X.linear() = X.linear() * Eigen::AngleAxisd(angle, axis).toRotationMatrix();
-    return;
-  }
+// X.linear() ← X.linear()·R(±e_k, angle) for a revolute joint about a coordinate axis: only two
+// columns change, 12 multiplications instead of building the rotation and a full product.
+void rotate_about(Eigen::Isometry3d& X, int k, double sign, double angle) {
   // About e_k: e_a -> c·e_a + s·e_b, e_b -> -s·e_a + c·e_b, with (k, a, b) cyclic.
-  const double c = std::cos(angle), s = axis[k] * std::sin(angle);
+  const double c = std::cos(angle), s = sign * std::sin(angle);
   const int a = (k + 1) % 3, b = (k + 2) % 3;
   const Eigen::Vector3d La = X.linear().col(a), Lb = X.linear().col(b);
   X.linear().col(a) = c * La + s * Lb;
@@ -143,21 +135,45 @@ void rotate_about(Eigen::Isometry3d& X, const Eigen::Vector3d& axis, double angl
 
 }  // namespace
 
+void RobotModel::prepare_kinematics() {
+  joint_kinematics_.assign(joints_.size(), {});
+  for (std::size_t i = 0; i < joints_.size(); ++i) {
+    const Joint& j = joints_[i];
+    JointKinematics& k = joint_kinematics_[i];
+    k.translation_only = j.X_PJ.linear() == Eigen::Matrix3d::Identity();
+    if (j.type == JointType::kRevolute || j.type == JointType::kContinuous)
+      for (int a = 0; a < 3; ++a)
+        if ((j.axis[a] == 1.0 || j.axis[a] == -1.0) && j.axis.squaredNorm() == 1.0) k.axis_index = a;
+  }
+}
+
 void RobotModel::forward_kinematics(std::span<const double> q, std::span<Eigen::Isometry3d> X_WL) const {
   assert(q.size() == dof());
   assert(X_WL.size() == links_.size());
   X_WL[0].setIdentity();
-  for (const Joint& j : joints_) {
+  for (std::size_t i = 0; i < joints_.size(); ++i) {
+    const Joint& j = joints_[i];
+    const JointKinematics& k = joint_kinematics_[i];
     const Eigen::Isometry3d& X_WP = X_WL[static_cast<std::size_t>(j.parent_link)];
     Eigen::Isometry3d& X_WC = X_WL[static_cast<std::size_t>(j.child_link)];
-    X_WC = X_WP * j.X_PJ;
+    if (k.translation_only) {
+      // X_WP·X_PJ without the product by an identity rotation (same values; zeros may differ in
+      // sign, which no later comparison, absolute value or sum with a non-zero term can see).
+      X_WC.linear() = X_WP.linear();
+      X_WC.translation() = X_WP.linear() * j.X_PJ.translation() + X_WP.translation();
+      X_WC.makeAffine();
+    } else {
+      X_WC = X_WP * j.X_PJ;
+    }
     if (j.type == JointType::kFixed) continue;
     const double value = j.dof >= 0 ? q[static_cast<std::size_t>(j.dof)]
                                     : j.mimic_multiplier * q[static_cast<std::size_t>(j.mimic_dof)] + j.mimic_offset;
     if (j.type == JointType::kPrismatic) {
       X_WC.translation() += X_WC.linear() * (value * j.axis);
+    } else if (k.axis_index >= 0) {
+      rotate_about(X_WC, k.axis_index, j.axis[k.axis_index], value);
     } else {
-      rotate_about(X_WC, j.axis, value);
+      X_WC.linear() = X_WC.linear() * Eigen::AngleAxisd(value, j.axis).toRotationMatrix();
     }
   }
 }

@@ -432,6 +432,7 @@ RobotModel UrdfReader::read(const std::string& xml, const RobotModelOptions& opt
     j.mimic_offset = off;
   }
 
+  model.prepare_kinematics();
   model.compute_motion_bounds();
 
   std::filesystem::path limits_file = options.limits_file;

@@ -276,3 +276,64 @@ TEST(ForwardKinematics, AxisAlignedJointsMatchTheGeneralRotation) {
     }
   }
 }
+
+// Joint frames without rotation skip the product with the identity: every entry of every link
+// pose must equal (==) that of the full products X_WP·X_PJ with the same column rotations, also at
+// configurations with exact zeros and right angles.
+TEST(ForwardKinematics, SkippedIdentityProductsChangeNoValue) {
+  std::string chain = R"(<robot name="axes"><link name="l0"/>)";
+  const char* axes[] = {"1 0 0", "0 1 0", "0 0 1", "-1 0 0", "0 -1 0", "0 0 -1", "0.3 -0.5 0.8", "1 1 0"};
+  const char* rpy[] = {"0 0 0", "0 0 0", "0.4 -0.5 0.6", "0 0 0", "0 0 0", "0 0 1.5707963267948966", "0 0 0", "0 0 0"};
+  for (int k = 0; k < 8; ++k) {
+    chain += "<link name=\"l" + std::to_string(k + 1) + "\"/><joint name=\"j" + std::to_string(k) +
+             "\" type=\"revolute\"><parent link=\"l" + std::to_string(k) + "\"/><child link=\"l" +
+             std::to_string(k + 1) + "\"/><origin xyz=\"0.1 -0.2 0.3\" rpy=\"" + rpy[k] + "\"/><axis xyz=\"" + axes[k] +
+             "\"/><limit lower=\"-3\" upper=\"3\" effort=\"1\" velocity=\"1\"/></joint>";
+  }
+  chain += "</robot>";
+  std::vector<RobotModel> models;
+  models.push_back(RobotModel::from_urdf_string(chain));
+  for (const char* file : {"arm6.urdf", "base.urdf", "drone.urdf", "mobile_manipulator.urdf"})
+    models.push_back(RobotModel::from_urdf_file(kRobots / file));
+  RobotModelOptions ros;  // mimic joints and rotated joint frames
+  ros.package_path = {kRosWs};
+  ros.use_ros_package_path = false;
+  models.push_back(RobotModel::from_urdf_file(kRosWs / "src/acme_gripper_bot/urdf/acme_gripper_bot.urdf", ros));
+  REFLEXPLAN_SEEDED(22);
+  std::mt19937_64 g(seed);
+  std::uniform_real_distribution<double> U(-3.0, 3.0);
+  const double special[] = {0.0, -0.0, M_PI / 2, -M_PI / 2, M_PI, 1.0};
+  for (const RobotModel& m : models) {
+    for (int trial = 0; trial < 300; ++trial) {
+      std::vector<double> q(m.dof());
+      for (double& v : q) v = trial % 3 == 0 ? special[g() % 6] : U(g);
+      const auto X = m.forward_kinematics(q);
+      std::vector<Eigen::Isometry3d> ref(m.links().size(), Eigen::Isometry3d::Identity());
+      for (const Joint& j : m.joints()) {
+        Eigen::Isometry3d Xc = ref[static_cast<std::size_t>(j.parent_link)] * j.X_PJ;
+        if (j.type != JointType::kFixed) {
+          const double v = j.dof >= 0 ? q[static_cast<std::size_t>(j.dof)]
+                                      : j.mimic_multiplier * q[static_cast<std::size_t>(j.mimic_dof)] + j.mimic_offset;
+          int k = -1;
+          for (int i = 0; i < 3; ++i)
+            if (j.axis[i] == 1.0 || j.axis[i] == -1.0) k = i;
+          if (j.type == JointType::kPrismatic) {
+            Xc.translation() += Xc.linear() * (v * j.axis);
+          } else if (k < 0 || j.axis.squaredNorm() != 1.0) {
+            Xc.linear() = Xc.linear() * Eigen::AngleAxisd(v, j.axis).toRotationMatrix();
+          } else {
+            const double c = std::cos(v), s = j.axis[k] * std::sin(v);
+            const int a = (k + 1) % 3, b = (k + 2) % 3;
+            const Eigen::Vector3d La = Xc.linear().col(a), Lb = Xc.linear().col(b);
+            Xc.linear().col(a) = c * La + s * Lb;
+            Xc.linear().col(b) = c * Lb - s * La;
+          }
+        }
+        ref[static_cast<std::size_t>(j.child_link)] = Xc;
+      }
+      for (std::size_t l = 0; l < ref.size(); ++l)
+        for (int e = 0; e < 16; ++e)
+          ASSERT_EQ(X[l].matrix()(e), ref[l].matrix()(e)) << m.name() << " link " << l << " trial " << trial;
+    }
+  }
+}

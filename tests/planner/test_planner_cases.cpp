@@ -411,32 +411,45 @@ TEST(Planner, JointStraighteningKeepsEdgesCertifiedAndAddsNoReversalOrTravel) {
 }
 
 // The map broad phase (block mask, built after enough queries) and the octree descent from the
-// deepest enclosing node answer exactly like a fresh world that descends from the root.
+// deepest enclosing node answer exactly like a fresh world that descends from the root: the mobile
+// manipulator in the room from primitives and the drone in the real geb079 map (float leaf
+// coordinates up to 39 m from the origin).
 TEST(CollisionBroadPhase, SameAnswersOnceTheBlockMaskIsBuilt) {
-  Scene s = mobile_manipulator_reach();
-  Scene fresh = mobile_manipulator_reach();
-  const auto& m = *s.model;
-  std::mt19937 rng(env_seed(3));
-  std::vector<double> q(m.dof());
-  std::size_t collisions = 0;
-  const auto tree =
-      scenarios::load_scenario(kPlannerSource / "scenarios/planning/mobile-manipulator-reach.yaml").world.map.tree;
-  ASSERT_TRUE(tree);
-  for (int k = 0; k < 4000; ++k) {
-    for (std::size_t j = 0; j < m.dof(); ++j) {
-      double lo = std::isfinite(m.limits()[j].lower) ? m.limits()[j].lower : -3.14159;
-      double hi = std::isfinite(m.limits()[j].upper) ? m.limits()[j].upper : 3.14159;
-      if (!s.bounds.empty() && std::isfinite(m.limits()[j].lower)) lo = s.bounds[j].lower, hi = s.bounds[j].upper;
-      q[j] = std::uniform_real_distribution<double>(lo, hi)(rng);
+  for (const char* file : {"mobile-manipulator-reach.yaml", "drone-geb079.yaml"}) {
+    SCOPED_TRACE(file);
+    Scene s = scenario_scene(file);
+    Scene fresh = scenario_scene(file);
+    const auto& m = *s.model;
+    std::mt19937 rng(env_seed(3));
+    std::vector<double> q(m.dof());
+    const auto random_q = [&] {
+      for (std::size_t j = 0; j < m.dof(); ++j) {
+        double lo = std::isfinite(m.limits()[j].lower) ? m.limits()[j].lower : -3.14159;
+        double hi = std::isfinite(m.limits()[j].upper) ? m.limits()[j].upper : 3.14159;
+        if (!s.bounds.empty() && std::isfinite(m.limits()[j].lower)) lo = s.bounds[j].lower, hi = s.bounds[j].upper;
+        q[j] = std::uniform_real_distribution<double>(lo, hi)(rng);
+      }
+    };
+    std::size_t collisions = 0;
+    const auto tree = scenarios::load_scenario(kPlannerSource / "scenarios/planning" / file).world.map.tree;
+    ASSERT_TRUE(tree);
+    // Every check queries the map at least once: enough of them build the mask (a quarter of the
+    // tree's node count).
+    for (std::size_t k = 0; k < tree->size() / 4 + 300; ++k) {
+      random_q();
+      s.world->check_environment(q);
     }
-    fresh.world->set_map(tree);  // resets the broad phase: the first queries descend the octree
-    const auto a = s.world->check_environment(q);
-    const auto b = fresh.world->check_environment(q);
-    ASSERT_EQ(a.collision(), b.collision()) << "configuration " << k;
-    collisions += a.collision() ? 1 : 0;
+    for (int k = 0; k < 4000; ++k) {
+      random_q();
+      fresh.world->set_map(tree);  // resets the broad phase: the first queries descend the octree
+      const auto a = s.world->check_environment(q);
+      const auto b = fresh.world->check_environment(q);
+      ASSERT_EQ(a.collision(), b.collision()) << "configuration " << k;
+      collisions += a.collision() ? 1 : 0;
+    }
+    EXPECT_GT(collisions, 400u);
+    EXPECT_LT(collisions, 3600u);
   }
-  EXPECT_GT(collisions, 400u);
-  EXPECT_LT(collisions, 3600u);
 }
 
 TEST(NominalVelocities, BisectorWithinLimitsZeroAtEndsAndReversals) {

@@ -28,8 +28,10 @@
 #include "reflexplan/collision/mesh.hpp"
 
 namespace fcl {
-template <typename S> class OBBRSS;
-template <typename BV> class BVHModel;
+template <typename S>
+class OBBRSS;
+template <typename BV>
+class BVHModel;
 }  // namespace fcl
 
 namespace reflexplan::collision {
@@ -69,8 +71,8 @@ struct CylinderGeometry {
   double length;  ///< full length along the geometry frame's z (m)
 };
 struct MeshGeometry {
-  std::string uri;                          ///< as written in the URDF
-  std::filesystem::path path;               ///< resolved file
+  std::string uri;             ///< as written in the URDF
+  std::filesystem::path path;  ///< resolved file
   Eigen::Vector3d scale{1, 1, 1};
   std::shared_ptr<const TriangleMesh> mesh;  ///< scaled triangles, geometry frame (may be null if
                                              ///< meshes were not loaded)
@@ -129,8 +131,7 @@ class RobotModel {
   /// unsupported joint type, a revolute/prismatic joint without <limit>, a link defined twice or
   /// the child of two joints, unknown geometry, an unresolvable package:// URI, a corrupt or empty
   /// mesh, and bad sidecar content.
-  static RobotModel from_urdf_file(const std::filesystem::path& path,
-                                   const RobotModelOptions& options = {});
+  static RobotModel from_urdf_file(const std::filesystem::path& path, const RobotModelOptions& options = {});
   /// Same, from a string; `source_name` appears in messages and `base_dir` resolves relative paths.
   static RobotModel from_urdf_string(const std::string& xml, const RobotModelOptions& options = {},
                                      const std::string& source_name = "<string>",
@@ -169,9 +170,7 @@ class RobotModel {
   /// straight segment between them, no point of link l's collision geometry moves farther than
   /// sum_j M(l, j) * |q_b[j] - q_a[j]| (m). Derived from the kinematics: for a revolute joint the
   /// largest possible distance from its axis, for a prismatic joint 1; mimic multipliers included.
-  double motion_bound(std::size_t link, std::size_t dof) const {
-    return motion_bound_[link * dof_joint_.size() + dof];
-  }
+  double motion_bound(std::size_t link, std::size_t dof) const { return motion_bound_[link * dof_joint_.size() + dof]; }
   /// Largest distance any point of any link moves along the straight segment q_a -> q_b (m).
   double max_displacement(std::span<const double> q_a, std::span<const double> q_b) const;
 
@@ -185,11 +184,20 @@ class RobotModel {
   friend class UrdfReader;
   RobotModel() = default;
   void compute_motion_bounds();
+  void prepare_kinematics();
+
+  // Per joint, precomputed for the forward kinematics: X_PJ has no rotation (the product with it
+  // keeps the parent's rotation), and the index k of a revolute axis ±e_k (-1 for other axes).
+  struct JointKinematics {
+    bool translation_only = false;
+    int axis_index = -1;
+  };
 
   std::string name_;
   std::filesystem::path source_;
   std::vector<Link> links_;
   std::vector<Joint> joints_;
+  std::vector<JointKinematics> joint_kinematics_;
   std::vector<int> dof_joint_;  // q index -> joint index
   std::vector<std::string> dof_names_;
   std::vector<JointLimits> limits_;
