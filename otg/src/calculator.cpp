@@ -11,6 +11,7 @@ namespace reflexplan::otg {
 namespace {
 
 using detail::DofLimits;
+using detail::kEps;
 
 DofLimits limits_of(const Input& in, std::size_t i) {
   return {in.max_velocity[i], in.min_velocity_of(i), in.max_acceleration[i], in.min_acceleration_of(i), in.max_jerk[i]};
@@ -182,7 +183,10 @@ bool phase_synchronize(const Input& in, Trajectory& traj, bool& nothing_moves) {
     }
     // The DOFs start on the line only to the collinearity tolerance, and each DOF's profile
     // integrates from its own state: over a long motion a start velocity 1e-12 off the line would
-    // miss the target by 1e-12·T. The line is taken only where that stays rounding.
+    // miss the target by 1e-12·T. The line is taken only where that stays rounding: of the target,
+    // or of the positions the DOF passes (a state fed back 2e5 m out on a line to a target at 4 m
+    // carries 1e-14 m/s of rounding, 2e-10 m over the 15,600 s left; taking time synchronization
+    // from there instead broke the synchronization instant by 0.1 s).
     const double T = line_profile.duration();
     for (std::size_t i = 0; i < n; ++i) {
       if (!in.enabled[i]) continue;
@@ -190,7 +194,9 @@ bool phase_synchronize(const Input& in, Trajectory& traj, bool& nothing_moves) {
       const double da0 = std::abs(in.current_acceleration[i] - dir[i] * s_a0);
       const double miss_v = dv0 + da0 * T, miss_p = dv0 * T + 0.5 * da0 * T * T;
       if (miss_v > 1e-10 * std::max(1.0, std::abs(in.target_velocity[i]))) return false;
-      if (!velocity_interface && miss_p > 1e-10 * std::max(1.0, std::abs(in.target_position[i]))) return false;
+      const double passed = std::max(std::abs(in.current_position[i]), std::abs(dir[i]) * magnitude);
+      if (!velocity_interface && miss_p > 1e-10 * std::max(1.0, std::abs(in.target_position[i])) + 8.0 * kEps * passed)
+        return false;
     }
   }
   traj.duration = line_profile.duration();

@@ -24,7 +24,6 @@ namespace reflexplan::otg::detail {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr double kEps = std::numeric_limits<double>::epsilon();
 
 // ---------------------------------------------------------------------------------------------
 // Tolerances. Limits are checked to 1e-9 relative, final states as the issue demands.
@@ -518,7 +517,15 @@ State push_hold(Profile& p, const State& q, double t2, double v_end) {
   return e;
 }
 
-State brake(const State& s0, const DofLimits& l, Profile& p, bool velocity_limits) {
+// The limits a brake restores: the acceleration limits only (the velocity interface), or the
+// velocity limits as well. With `velocity`, a state whose acceleration runs out beyond a velocity
+// limit by less than half the tolerance the limits are held to counts as inside (see below); with
+// `velocity_exact` it is braked: the retry for the rare state from which no unbraked profile is
+// valid.
+enum class BrakeFor { acceleration, velocity, velocity_exact };
+
+State brake(const State& s0, const DofLimits& l, Profile& p, BrakeFor what) {
+  const bool velocity_limits = what != BrakeFor::acceleration;
   const double J = l.jerk;
   const double v = s0.velocity, a = s0.acceleration;
   // Velocity when the acceleration is brought to zero with maximum jerk.
@@ -575,13 +582,24 @@ State brake(const State& s0, const DofLimits& l, Profile& p, bool velocity_limit
   // profiles are valid without a brake, and a brake would make a recalculation from a state on a
   // profile that ends on the limit (a 1.7 s remainder, 2.5e-11 beyond it) take 161 s.
   const double rounding = 1e-12 * (std::abs(v) + a * a / (2.0 * J));
-  const bool over = v > l.vmax || (a > 0 && v_zero > l.vmax + std::max(rounding, 0.5 * limit_tolerance(l.vmax)));
-  const bool under = v < l.vmin || (a < 0 && v_zero < l.vmin - std::max(rounding, 0.5 * limit_tolerance(l.vmin)));
+  const double slack = what == BrakeFor::velocity ? 0.5 : 0.0;
+  const bool over = v > l.vmax || (a > 0 && v_zero > l.vmax + std::max(rounding, slack * limit_tolerance(l.vmax)));
+  const bool under = v < l.vmin || (a < 0 && v_zero < l.vmin - std::max(rounding, slack * limit_tolerance(l.vmin)));
   // When both hold (above vmax but heading below vmin), the downward violation is the one to fight:
   // the velocity comes back below vmax by itself.
   if (under && (a < 0 || !over)) return velocity_brake(s0, -1.0);
   if (over) return velocity_brake(s0, +1.0);
   return s0;
+}
+
+// True when `start` is braked for its velocity limits only without the tolerance (see BrakeFor).
+bool braked_only_exactly(const State& start, const DofLimits& l) {
+  Profile tolerant, exact;
+  tolerant.reset(start);
+  exact.reset(start);
+  brake(start, l, tolerant, BrakeFor::velocity);
+  brake(start, l, exact, BrakeFor::velocity_exact);
+  return tolerant.count == 0 && exact.count > 0;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -1628,18 +1646,26 @@ Profile blend(const Profile& a, const Profile& b, double lambda) {
 namespace {
 
 bool time_optimal_position(const State& start, double pf, double vf, const DofLimits& l, Profile& profile,
-                           BlockedIntervals& blocked, bool closed_forms) {
+                           BlockedIntervals& blocked, bool closed_forms, BrakeFor brake_for = BrakeFor::velocity) {
   blocked = {};
   Profile prefix;
   prefix.reset(start);
-  const State s = brake(start, l, prefix, true);
+  const State s = brake(start, l, prefix, brake_for);
   Candidates found(profile);
   add_final_velocity_change(prefix, s, pf, vf, l, found);
   const int before = found.count;
   if (closed_forms) step1_polynomial(prefix, s, pf, vf, l, found);
   // The safeguarded search (seed appendix A) when the closed forms found nothing.
   if (found.count == before) step1_candidates(prefix, s, pf, vf, l, found);
-  if (found.count == 0) return false;
+  if (found.count == 0) {
+    // A state that passes a velocity limit within the tolerance is taken as inside, but the families'
+    // ranges hold the limits exactly: at +vmax with a > 0 (1.2e-9 m/s to go beyond it) and 1.6e-3 m
+    // to go while reversing to -vmax, only members rising 1e-9 beyond vmax fit, and none is found.
+    // Braked, it is an ordinary start: back on vmax, heading inside.
+    if (brake_for == BrakeFor::velocity && prefix.count == 0 && braked_only_exactly(start, l))
+      return time_optimal_position(start, pf, vf, l, profile, blocked, closed_forms, BrakeFor::velocity_exact);
+    return false;
+  }
   double durations[Candidates::kMax];
   const int n = distinct_durations(found, durations);
   // Valid solutions beyond the fastest come in pairs bounding blocked intervals. An even count means
@@ -1757,13 +1783,12 @@ bool arrive_then_cruise(const State& start, double pf, double vf, const DofLimit
   return true;
 }
 
-}  // namespace
-
-bool fixed_time_position(const State& start, double pf, double vf, const DofLimits& l, double T, Profile& profile) {
+bool fixed_time_position(const State& start, double pf, double vf, const DofLimits& l, double T, Profile& profile,
+                         BrakeFor brake_for) {
   // The brake goes straight into the output (a Profile is large to clear and to copy); the member
   // found is appended after it.
   profile.reset(start);
-  const State s = brake(start, l, profile, true);
+  const State s = brake(start, l, profile, brake_for);
   const std::size_t brake_segments = profile.count;
   const double t_brake = profile.duration();
   const double Tm = T - t_brake;
@@ -1911,9 +1936,18 @@ bool fixed_time_position(const State& start, double pf, double vf, const DofLimi
   return reduced_acceleration(prefix, pf, vf, l, T, profile) || arrive_then_cruise(start, pf, vf, l, T, profile);
 }
 
+}  // namespace
+
+bool fixed_time_position(const State& start, double pf, double vf, const DofLimits& l, double T, Profile& profile) {
+  // As in Step 1: a start taken as inside its velocity limits within the tolerance is braked when
+  // no profile from it is valid.
+  return fixed_time_position(start, pf, vf, l, T, profile, BrakeFor::velocity) ||
+         (braked_only_exactly(start, l) && fixed_time_position(start, pf, vf, l, T, profile, BrakeFor::velocity_exact));
+}
+
 bool time_optimal_velocity(const State& start, double vf, const DofLimits& l, Profile& profile) {
   profile.reset(start);
-  const State s = brake(start, l, profile, false);
+  const State s = brake(start, l, profile, BrakeFor::acceleration);
   // The position is free, so a wider snap costs nothing but an end velocity off by 1e-12 of the
   // motion's scale, and it keeps a state fed back from a long motion (whose velocity carries the
   // rounding of the larger velocities it passed) on the single final arc instead of a sqrt-sized
@@ -1925,7 +1959,7 @@ bool time_optimal_velocity(const State& start, double vf, const DofLimits& l, Pr
 bool fixed_time_velocity(const State& start, double vf, const DofLimits& l, double T, Profile& profile) {
   Profile prefix;
   prefix.reset(start);
-  const State s = brake(start, l, prefix, false);
+  const State s = brake(start, l, prefix, BrakeFor::acceleration);
   const double Tm = T - prefix.duration();
   if (Tm < 0.0) return false;
   const double J = l.jerk;

@@ -1,10 +1,15 @@
 #pragma once
 // Internal: the single-DOF problems every synchronized trajectory is made of (seed ch. 4, 5).
 
+#include <limits>
+
 #include "reflexplan/otg/profile.hpp"
 #include "reflexplan/otg/trajectory.hpp"
 
 namespace reflexplan::otg::detail {
+
+/// The spacing of doubles at 1: rounding of a value x is about kEps·|x|.
+inline constexpr double kEps = std::numeric_limits<double>::epsilon();
 
 /// Kinematic limits of one DOF: vmin < 0 < vmax, amin < 0 < amax, jerk > 0.
 struct DofLimits {

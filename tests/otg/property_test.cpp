@@ -260,6 +260,51 @@ TEST(OtgProperty, SoakProblemsWithShortRemaindersPass) {
   }
 }
 
+// Found by the soak, seed 34 (both failed before the fixes): (1) problem 87173, a DOF at +vmax
+// with a = 2.3e-4 (1.2e-9 m/s from passing vmax: inside within the tolerance, so not braked)
+// reversing to -vmax over 1.6e-3 m: only members rising 1e-9 beyond vmax fit, the families' ranges
+// hold vmax exactly, and calculate reported no solution; now such a start is braked when nothing
+// else is valid. (2) problem 82160, phase synchronization of a 21,000 s motion 2e5 m out to a target
+// at 4 m: from a state fed back at 5,771 s the line was refused for a creep of 5e-10 m (the
+// rounding of the positions passed), time synchronization was 0.1 s faster, and the
+// synchronization instant moved.
+TEST(OtgProperty, SoakProblemsNextToTheVelocityLimitsAndFarOutPass) {
+  for (std::uint64_t index : {87173, 82160}) {
+    scenarios::Random r(scenarios::problem_seed(34, index));
+    const otg::Input in = scenarios::random_problem(Family::edge, r, scenarios::RandomOptions::all());
+    scenarios::PropertyOptions o;
+    o.check.dense_samples = 16;
+    o.consistency_points = 1;
+    EXPECT_EQ(scenarios::check_problem(in, r, o), "") << "seed 34 problem " << index;
+  }
+}
+
+// The single DOF of seed 34 problem 87173 (above): at +vmax, heading beyond it by 1.2e-9 m/s,
+// reversing to -vmax. The brake (back on vmax) and a cruise at -vmax make the time-optimal profile;
+// its velocity stays within the limit's tolerance throughout.
+TEST(OtgProperty, ReversalFromAStateHeadingJustBeyondTheVelocityLimitIsSolved) {
+  const Solved r = solve_line(
+      R"({"dofs":1,"current_position":[0.35857287897603701],"current_velocity":[82.240655077930612],"current_acceleration":[0.00023243149866110369],"target_position":[0.36019527291800413],"target_velocity":[-82.240655077930612],"max_velocity":[82.240655077930612],"max_acceleration":[0.025810356082118971],"max_jerk":[23.340119607098572]})");
+  ASSERT_TRUE(r.ok);
+  // The velocity change alone takes (2·82.24 m/s)/0.0258 m/s² + 0.0258/23.3 s.
+  const double vmax = 82.240655077930612, amax = 0.025810356082118971, jerk = 23.340119607098572;
+  EXPECT_NEAR(r.trajectory.duration, 2.0 * vmax / amax + amax / jerk, 1e-4);
+  const double tolerance = 1e-9 * vmax;
+  for (int k = 0; k <= 2000; ++k) {
+    const double t = r.trajectory.duration * k / 2000.0;
+    double p, v, a;
+    r.trajectory.at_time(t, &p, &v, &a);
+    ASSERT_LE(std::abs(v), vmax + tolerance) << "t = " << t;
+  }
+  // Near the start too, where the brake's 2e-5 s dip sits.
+  for (int k = 0; k <= 200; ++k) {
+    const double t = 5e-5 * k / 200.0;
+    double p, v, a;
+    r.trajectory.at_time(t, &p, &v, &a);
+    ASSERT_LE(v, vmax + tolerance) << "t = " << t;
+  }
+}
+
 // A DOF cruising exactly on its velocity limit towards its target (found by the soak, seed 12, with
 // a first version of the finer fit next to the NONE range's end): a wiggle below the limit, within
 // the limit's 1e-9 tolerance, is faster by 2.3e-12 s than the cruise. It is no faster in substance
