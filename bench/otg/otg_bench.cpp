@@ -2,7 +2,8 @@
 // current v / a and target v N(0, 0.8²) with probabilities 0.9 / 0.8 / 0.7, a_max and j_max
 // U(0.1, 12), v_max U(0.1, 12) + |target v|; time synchronization, position interface) at 1, 3
 // and 7 DOF. Each call is timed on its own: counters mean_us and worst_us (and p99_us) over all
-// calls of the run; the problems are drawn once (seed 1) and cycled.
+// calls of the run; the problems are drawn once (seed 1) and cycled. BM_CalculatePerProblem: the
+// fastest of three calls per problem (below).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -56,7 +57,47 @@ void BM_Calculate(benchmark::State& state) {
   state.counters["errors"] = static_cast<double>(errors);
 }
 
+// The same problems, each calculated three times in a row and timed by its fastest call: the
+// spread of the algorithm's own cost over the inputs (warm caches, timer and interrupt noise
+// mostly filtered out), where BM_Calculate's worst and p99 also carry the machine's noise and the
+// cache misses of cycling through 8,192 inputs. Counters: mean_us, p99_us, worst_us of those
+// fastest calls, and worst_problem (the index of the slowest input, for a profiler).
+void BM_CalculatePerProblem(benchmark::State& state) {
+  const auto dofs = static_cast<std::size_t>(state.range(0));
+  const std::vector<otg::Input> inputs = problems(dofs, 8192);
+  otg::Trajectory trajectory(dofs);
+  std::vector<double> fastest(inputs.size(), 0.0);
+  std::size_t errors = 0;
+  for (auto _ : state) {
+    for (std::size_t i = 0; i < inputs.size(); ++i) {
+      double best = 0.0;
+      for (int rep = 0; rep < 3; ++rep) {
+        const auto t0 = std::chrono::steady_clock::now();
+        const otg::Result r = otg::calculate(inputs[i], trajectory);
+        const auto t1 = std::chrono::steady_clock::now();
+        benchmark::DoNotOptimize(trajectory.duration);
+        errors += otg::is_error(r);
+        const double t = std::chrono::duration<double, std::micro>(t1 - t0).count();
+        best = rep == 0 ? t : std::min(best, t);
+      }
+      fastest[i] = best;
+    }
+  }
+  double sum = 0;
+  for (double t : fastest) sum += t;
+  std::vector<double> sorted = fastest;
+  const std::size_t p99 = sorted.size() * 99 / 100;
+  std::nth_element(sorted.begin(), sorted.begin() + p99, sorted.end());
+  const auto worst = std::max_element(fastest.begin(), fastest.end());
+  state.counters["mean_us"] = sum / static_cast<double>(fastest.size());
+  state.counters["p99_us"] = sorted[p99];
+  state.counters["worst_us"] = *worst;
+  state.counters["worst_problem"] = static_cast<double>(worst - fastest.begin());
+  state.counters["errors"] = static_cast<double>(errors);
+}
+
 BENCHMARK(BM_Calculate)->Arg(1)->Arg(3)->Arg(7)->MinTime(2.0)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_CalculatePerProblem)->Arg(1)->Arg(3)->Arg(7)->Iterations(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
