@@ -139,27 +139,33 @@ bool for_occupied_leaves(const octomap::OcTree& tree, const Eigen::Vector3d& lo,
   return for_occupied_leaves(tree, lo, hi, f, [](const Eigen::Vector3d&, double) { return false; });
 }
 
-// Broad phase of box queries against one octree: a dense grid of blocks (4 x 4 x 4 finest voxels)
+// Broad phase of box queries against one octree: a dense grid of blocks (2 x 2 x 2 finest voxels)
 // over the occupied extent, a block set where an occupied leaf overlaps it. A box that overlaps no
-// set block overlaps no occupied leaf: block indices are floor((x - origin) · (1 / block)), monotone
-// in x, so closed-interval overlap carries over to them; leaves are widened by far more than the
-// rounding of their float coordinates. Stored as 3D prefix sums of the set blocks, so a query reads
-// eight sums instead of scanning its blocks. Built on demand.
+// set block overlaps no occupied leaf the descent could reach: the leaves' cubes are those of the
+// descent itself (same centres, same arithmetic), and block indices are floor((x - origin) · (1 /
+// block)), monotone in x, so closed-interval overlap carries over to them. Stored as 3D prefix sums
+// of the set blocks, so a query reads eight sums instead of scanning its blocks. Built on demand.
 class BlockMask {
  public:
-  explicit BlockMask(const octomap::OcTree& tree) : block_(4.0 * tree.getResolution()), per_block_(1.0 / block_) {
+  explicit BlockMask(const octomap::OcTree& tree) : block_(2.0 * tree.getResolution()), per_block_(1.0 / block_) {
     std::vector<Eigen::Vector3d> leaf_lo, leaf_hi;
+    if (const octomap::OcTreeNode* root = tree.getRoot()) {
+      const Eigen::Vector3d everywhere = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+      for_occupied_leaves(
+          tree, root, Eigen::Vector3d::Zero(), tree.getResolution() * static_cast<double>(1u << tree.getTreeDepth()),
+          -everywhere, everywhere,
+          [&](const Eigen::Vector3d& c, double size) {
+            const double h = 0.5 * size;  // as in the descent's overlap test
+            leaf_lo.emplace_back(c.array() - h);
+            leaf_hi.emplace_back(c.array() + h);
+            return false;
+          },
+          [](const Eigen::Vector3d&, double) { return false; });
+    }
     Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
-    for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
-      if (!tree.isNodeOccupied(*it)) continue;
-      const octomap::point3d c = it.getCoordinate();
-      const Eigen::Vector3d centre(c.x(), c.y(), c.z());
-      const Eigen::Vector3d h =
-          Eigen::Vector3d::Constant(0.5 * it.getSize()) + 1e-6 * (Eigen::Vector3d::Ones() + centre.cwiseAbs());
-      leaf_lo.emplace_back(centre - h);
-      leaf_hi.emplace_back(centre + h);
-      lo = lo.cwiseMin(leaf_lo.back());
-      hi = hi.cwiseMax(leaf_hi.back());
+    for (std::size_t k = 0; k < leaf_lo.size(); ++k) {
+      lo = lo.cwiseMin(leaf_lo[k]);
+      hi = hi.cwiseMax(leaf_hi[k]);
     }
     if (leaf_lo.empty()) return;
     origin_ = lo;
