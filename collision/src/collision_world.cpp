@@ -181,6 +181,8 @@ class BlockMask {
                 static_cast<std::size_t>(x)] = 1;
     }
     // sums_ at (x, y, z): set blocks with indices below x, y and z.
+    stride_y_ = static_cast<std::size_t>(n_[0] + 1);
+    stride_z_ = stride_y_ * static_cast<std::size_t>(n_[1] + 1);
     sums_.assign(static_cast<std::size_t>(n_[0] + 1) * (n_[1] + 1) * (n_[2] + 1), 0);
     for (int z = 1; z <= n_[2]; ++z)
       for (int y = 1; y <= n_[1]; ++y)
@@ -198,17 +200,18 @@ class BlockMask {
   bool any(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) const {
     int b0[3], b1[3];
     if (sums_.empty() || !range(lo, hi, b0, b1)) return false;
-    const int x0 = b0[0], y0 = b0[1], z0 = b0[2], x1 = b1[0] + 1, y1 = b1[1] + 1, z1 = b1[2] + 1;
-    // Inclusion-exclusion; unsigned wrap-around cancels.
-    const std::uint32_t count = sums_[index(x1, y1, z1)] - sums_[index(x0, y1, z1)] - sums_[index(x1, y0, z1)] -
-                                sums_[index(x1, y1, z0)] + sums_[index(x0, y0, z1)] + sums_[index(x0, y1, z0)] +
-                                sums_[index(x1, y0, z0)] - sums_[index(x0, y0, z0)];
+    // Inclusion-exclusion over the corners (b0, b1 + 1); unsigned wrap-around cancels.
+    const std::uint32_t* s = sums_.data() + index(b0[0], b0[1], b0[2]);
+    const std::size_t dx = static_cast<std::size_t>(b1[0] + 1 - b0[0]),
+                      dy = static_cast<std::size_t>(b1[1] + 1 - b0[1]) * stride_y_,
+                      dz = static_cast<std::size_t>(b1[2] + 1 - b0[2]) * stride_z_;
+    const std::uint32_t count = s[dx + dy + dz] - s[dy + dz] - s[dx + dz] - s[dx + dy] + s[dz] + s[dy] + s[dx] - s[0];
     return count != 0;
   }
 
  private:
   std::size_t index(int x, int y, int z) const {
-    return (static_cast<std::size_t>(z) * (n_[1] + 1) + static_cast<std::size_t>(y)) * (n_[0] + 1) +
+    return static_cast<std::size_t>(z) * stride_z_ + static_cast<std::size_t>(y) * stride_y_ +
            static_cast<std::size_t>(x);
   }
   // Blocks overlapping [lo, hi], clamped to the grid; false when none. The conversions truncate,
@@ -225,6 +228,7 @@ class BlockMask {
   double block_, per_block_;
   Eigen::Vector3d origin_ = Eigen::Vector3d::Zero();
   int n_[3] = {0, 0, 0};
+  std::size_t stride_y_ = 0, stride_z_ = 0;
   std::vector<std::uint32_t> sums_;
 };
 
@@ -368,7 +372,13 @@ struct CollisionWorld::Impl {
     if (mask && !mask->any(lo, hi)) return false;
     return for_occupied_leaves(*tree, lo, hi, f, skip);
   }
-  std::vector<std::pair<int, int>> self_pairs;  // body indices, links not allowed to touch
+  // Bodies of links not allowed to touch; by_distance: a mesh with self padding (distance test).
+  struct SelfPair {
+    const Body* a;
+    const Body* b;
+    bool by_distance;
+  };
+  std::vector<SelfPair> self_pairs;
   std::shared_ptr<const octomap::OcTree> tree;
   std::shared_ptr<fcl::OcTreed> fcl_tree;
   std::unique_ptr<Object> map_object;
@@ -515,9 +525,11 @@ CollisionWorld::CollisionWorld(std::shared_ptr<const RobotModel> model, const Co
   for (std::size_t i = 0; i < impl_->bodies.size(); ++i)
     for (std::size_t k = i + 1; k < impl_->bodies.size(); ++k) {
       const int la = impl_->bodies[i].link, lb = impl_->bodies[k].link;
-      if (la != lb && !acm_->allowed(static_cast<std::size_t>(la), static_cast<std::size_t>(lb)))
-        impl_->self_pairs.emplace_back(static_cast<int>(i), static_cast<int>(k));
-      impl_->bodies[i].in_self_pair = impl_->bodies[k].in_self_pair = true;
+      if (la == lb || acm_->allowed(static_cast<std::size_t>(la), static_cast<std::size_t>(lb))) continue;
+      Body& a = impl_->bodies[i];
+      Body& b = impl_->bodies[k];
+      impl_->self_pairs.push_back({&a, &b, (a.is_mesh || b.is_mesh) && options_.self_padding > 0.0});
+      a.in_self_pair = b.in_self_pair = true;
     }
 }
 
@@ -607,20 +619,17 @@ void CollisionWorld::update_poses(std::span<const double> q) {
 
 namespace {
 
-// Self-collision test of two bodies with the world's self padding.
-bool self_pair_hit(const Body& a, const Body& b, double self_padding) {
-  if ((a.is_mesh || b.is_mesh) && self_padding > 0.0) {
-    a.placed();
-    b.placed();
-    a.raw->computeAABB();
-    b.raw->computeAABB();
-    fcl::AABBd box = a.raw->getAABB();
-    box.min_ -= Eigen::Vector3d::Constant(2.0 * self_padding);
-    box.max_ += Eigen::Vector3d::Constant(2.0 * self_padding);
-    if (!overlap(box, b.raw->getAABB())) return false;
-    return collide(*a.raw, *b.raw) || distance(*a.raw, *b.raw).distance < 2.0 * self_padding;
-  }
-  return overlap(a.self_box, b.self_box) && collide(*a.placed().self, *b.placed().self);
+// Self-collision test of two bodies of which one is a mesh: distance below twice the self padding.
+bool mesh_pair_hit(const Body& a, const Body& b, double self_padding) {
+  a.placed();
+  b.placed();
+  a.raw->computeAABB();
+  b.raw->computeAABB();
+  fcl::AABBd box = a.raw->getAABB();
+  box.min_ -= Eigen::Vector3d::Constant(2.0 * self_padding);
+  box.max_ += Eigen::Vector3d::Constant(2.0 * self_padding);
+  if (!overlap(box, b.raw->getAABB())) return false;
+  return collide(*a.raw, *b.raw) || distance(*a.raw, *b.raw).distance < 2.0 * self_padding;
 }
 
 }  // namespace
@@ -638,10 +647,12 @@ CollisionReport CollisionWorld::check_self(std::span<const double> q) {
 }
 
 CollisionReport CollisionWorld::self_collision_at_current_poses() const {
-  for (const auto& [i, k] : impl_->self_pairs) {
-    const Body& a = impl_->bodies[static_cast<std::size_t>(i)];
-    const Body& b = impl_->bodies[static_cast<std::size_t>(k)];
-    if (self_pair_hit(a, b, options_.self_padding)) return {ContactKind::kSelf, a.link, b.link, -1};
+  for (const Impl::SelfPair& p : impl_->self_pairs) {
+    const Body& a = *p.a;
+    const Body& b = *p.b;
+    const bool hit = p.by_distance ? mesh_pair_hit(a, b, options_.self_padding)
+                                   : overlap(a.self_box, b.self_box) && collide(*a.placed().self, *b.placed().self);
+    if (hit) return {ContactKind::kSelf, a.link, b.link, -1};
   }
   return {};
 }

@@ -127,7 +127,8 @@ namespace {
 void rotate_about(Eigen::Isometry3d& X, int k, double sign, double angle) {
   // About e_k: e_a -> c·e_a + s·e_b, e_b -> -s·e_a + c·e_b, with (k, a, b) cyclic.
   const double c = std::cos(angle), s = sign * std::sin(angle);
-  const int a = (k + 1) % 3, b = (k + 2) % 3;
+  static constexpr int kNext[5] = {0, 1, 2, 0, 1};
+  const int a = kNext[k + 1], b = kNext[k + 2];
   const Eigen::Vector3d La = X.linear().col(a), Lb = X.linear().col(b);
   X.linear().col(a) = c * La + s * Lb;
   X.linear().col(b) = c * Lb - s * La;
