@@ -255,6 +255,7 @@ struct Body {
   int bound_kind = 0;
   Eigen::Vector3d bound_centre = Eigen::Vector3d::Zero();
   Eigen::Vector3d bound_half = Eigen::Vector3d::Zero();
+  bool bound_centred = true;                               // bound_centre is zero
   Eigen::Isometry3d X_WG = Eigen::Isometry3d::Identity();  // geometry frame in the world at the last query
 
   // Only the narrow phase reads the inverse pose and the FCL objects' poses, so they are computed
@@ -294,36 +295,43 @@ struct Body {
   // World-frame boxes around the bounding shape grown by `pad` and by `pad2` (exact for boxes,
   // spheres and cylinders; FCL's object AABBs are sphere-based and looser when rotated). The
   // half-extents are linear in the padding, h = h0 + pad·g, so both come from one rotation.
-  void padded_boxes(double pad, fcl::AABBd& box, double pad2, fcl::AABBd* box2) const {
+  // m, m2: margins for the rounding of the rotation and of the sums, 1e-9 · (1 + pad) and (1 + pad2).
+  void padded_boxes(double pad, double m, fcl::AABBd& box, double pad2, double m2, fcl::AABBd* box2) const {
     const Eigen::Matrix3d& R = X_WG.linear();
-    const Eigen::Vector3d c = X_WG * bound_centre;
+    // With the centre at the origin of G, X_WG · 0 would differ from the translation only in the
+    // sign of zeros, which c ± h cannot see.
+    const Eigen::Vector3d c = bound_centred ? Eigen::Vector3d(X_WG.translation()) : X_WG * bound_centre;
     double h0[3], g[3];
-    for (int a = 0; a < 3; ++a) {
-      const double r0 = std::abs(R(a, 0)), r1 = std::abs(R(a, 1)), r2 = std::abs(R(a, 2));
-      if (bound_kind == 1) {
+    if (bound_kind == 1) {
+      for (int a = 0; a < 3; ++a) {
         h0[a] = bound_half.x();
         g[a] = 1.0;
-      } else if (bound_kind == 2) {
+      }
+    } else if (bound_kind == 2) {
+      for (int a = 0; a < 3; ++a) {
+        const double r2 = std::abs(R(a, 2));
         const double radial = std::sqrt(std::max(0.0, 1.0 - r2 * r2));
         h0[a] = r2 * bound_half.z() + bound_half.x() * radial;
         g[a] = r2 + radial;
-      } else {
+      }
+    } else {
+      for (int a = 0; a < 3; ++a) {
+        const double r0 = std::abs(R(a, 0)), r1 = std::abs(R(a, 1)), r2 = std::abs(R(a, 2));
         h0[a] = r0 * bound_half.x() + r1 * bound_half.y() + r2 * bound_half.z();
         g[a] = r0 + r1 + r2;
       }
     }
-    // Rounding of the rotation and of the sums above.
-    const double m = 1e-9 * (1.0 + pad), m2 = 1e-9 * (1.0 + pad2);
     for (int a = 0; a < 3; ++a) {
       const double h = h0[a] + pad * g[a] + m;
       box.min_[a] = c[a] - h;
       box.max_[a] = c[a] + h;
-      if (box2) {
+    }
+    if (box2)
+      for (int a = 0; a < 3; ++a) {
         const double h2 = h0[a] + pad2 * g[a] + m2;
         box2->min_[a] = c[a] - h2;
         box2->max_[a] = c[a] + h2;
       }
-    }
   }
 
   // Lower bound on the distance from the (unpadded) body to a cube of edge `size` at c_W.
@@ -460,6 +468,7 @@ CollisionWorld::CollisionWorld(std::shared_ptr<const RobotModel> model, const Co
           hi = hi.cwiseMax(v);
         }
         b.bound_centre = 0.5 * (lo + hi);
+        b.bound_centred = b.bound_centre == Eigen::Vector3d::Zero();
         b.bound_half = 0.5 * (hi - lo);
       }
       b.raw = std::make_unique<Object>(raw);
@@ -607,12 +616,14 @@ void CollisionWorld::update_poses(std::span<const double> q) {
     throw std::invalid_argument("CollisionWorld: q has " + std::to_string(q.size()) + " values, robot '" +
                                 model_->name() + "' has " + std::to_string(model_->dof()) + " actuated joints");
   model_->forward_kinematics(q, X_WL_);
+  // Margins for the rounding in the boxes.
+  const double m = 1e-9 * (1.0 + options_.padding), m2 = 1e-9 * (1.0 + options_.self_padding);
   for (Body& b : impl_->bodies) {
     b.place(X_WL_[static_cast<std::size_t>(b.link)]);
     // Boxes only where a query reads them: env (map and obstacles), self for bodies in a self pair;
     // FCL's AABBs only for FCL's octree traversal and, unpadded, on demand (clearance, mesh self
     // pairs).
-    b.padded_boxes(options_.padding, b.env_box, options_.self_padding, b.in_self_pair ? &b.self_box : nullptr);
+    b.padded_boxes(options_.padding, m, b.env_box, options_.self_padding, m2, b.in_self_pair ? &b.self_box : nullptr);
     if (options_.map_traversal == MapTraversal::kFclOcTree) b.placed().env->computeAABB();
   }
 }
