@@ -163,19 +163,29 @@ bool phase_synchronize(const Input& in, Trajectory& traj, bool& nothing_moves) {
     }
   }
   if (!ok) return false;
-  // Each DOF must land on its own target to the usual accuracy; a line problem whose scale defeats
-  // double precision falls back to time synchronization.
+  // Each DOF must land on its own target to the usual accuracy, as a DOF's own profile must (1e-8
+  // of its target, plus the rounding of the positions and the span passed): the line's target is
+  // the displacement, whose larger scale admits members that miss a DOF's target (2e-8 m off a
+  // target at 1.37 m after passing 363 m). Otherwise, and where the line problem's scale defeats
+  // double precision, time synchronization is taken.
   {
     const State e = line_profile.end();
-    double magnitude = 1.0;
+    double magnitude = 1.0, span = 0.0;
+    State from = line_profile.start;
     for (std::size_t k = 0; k < line_profile.count; ++k) {
-      magnitude = std::max(magnitude, std::abs(line_profile.ends[k].position));
+      const State& to = line_profile.ends[k];
+      const double t = line_profile.segments[k].duration;
+      magnitude = std::max(magnitude, std::abs(to.position));
+      span += std::max(std::abs(from.velocity), std::abs(to.velocity)) * t +
+              std::max(std::abs(from.acceleration), std::abs(to.acceleration)) * t * t;
+      from = to;
     }
     for (std::size_t i = 0; i < n; ++i) {
       if (!in.enabled[i] || velocity_interface) continue;
       const double reached = in.current_position[i] + dir[i] * e.position;
-      const double scale = std::max({1.0, std::abs(in.target_position[i]), std::abs(dir[i]) * magnitude});
-      if (std::abs(reached - in.target_position[i]) > 1e-8 * scale) return false;
+      const double allowed = 1e-8 * std::max(1.0, std::abs(in.target_position[i])) +
+                             8.0 * kEps * (std::abs(in.current_position[i]) + std::abs(dir[i]) * (magnitude + span));
+      if (std::abs(reached - in.target_position[i]) > allowed) return false;
       if (std::abs(dir[i] * e.velocity - in.target_velocity[i]) >
           1e-8 * std::max(1.0, std::abs(in.target_velocity[i]))) {
         return false;

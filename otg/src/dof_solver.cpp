@@ -541,11 +541,13 @@ State brake(const State& s0, const DofLimits& l, Profile& p, BrakeFor what) {
     const double t_to_amin = (am - m.amin) / J;
     const double t1 = std::min(t_to_vmax, t_to_vmin);
     if (t_to_amin < t1) {
-      const State q = integrate(s, -d * J, std::max(t_to_amin, 0.0));
+      // Ends exactly on amin (see acceleration_brake).
+      State q = integrate(s, -d * J, std::max(t_to_amin, 0.0));
+      q.acceleration = d * m.amin;
       const double vq = d * q.velocity;
       const double hold_to_vmax = (vq - m.vmax) / -m.amin;
       const double hold_to_vmin = (vq - m.vmin) / -m.amin - (-m.amin) / (2.0 * J);
-      p.push(std::max(t_to_amin, 0.0), -d * J);
+      p.push(std::max(t_to_amin, 0.0), -d * J, q);
       const double t2 = std::max(0.0, std::min(hold_to_vmax, hold_to_vmin));
       const double v_end = hold_to_vmax <= hold_to_vmin ? m.vmax : m.vmin + m.amin * m.amin / (2.0 * J);
       return push_hold(p, q, t2, d * v_end);
@@ -560,9 +562,14 @@ State brake(const State& s0, const DofLimits& l, Profile& p, BrakeFor what) {
     const State sm = mirrored(s0, d);
     const double vz = sm.velocity + sm.acceleration * sm.acceleration / (2.0 * J);
     if (velocity_limits && vz > m.vmax) return velocity_brake(s0, d);
+    // The arc ends exactly on amax: its integrated acceleration carries the rounding of the start's
+    // (1.2e-15 from 13.8 m/s²), which a plateau after it turns into a velocity error (6.5e-12 m/s
+    // over 5,400 s), and a recalculation from a state on that plateau, holding the limit itself,
+    // then missed the target by 2e-8 m.
     const double t1 = (sm.acceleration - m.amax) / J;
-    const State q = integrate(s0, -d * J, t1);
-    p.push(t1, -d * J);
+    State q = integrate(s0, -d * J, t1);
+    q.acceleration = d * m.amax;
+    p.push(t1, -d * J, q);
     const double vq = d * q.velocity;
     if (velocity_limits && vq < m.vmin) {
       const double hold_to_vmin = (m.vmin - vq) / m.amax;
@@ -1292,7 +1299,13 @@ void add_final_velocity_change(const Profile& prefix, const State& s, double pf,
       4.0 * kEps * (std::abs(s.position) + std::abs(s.velocity) * T + std::abs(s.acceleration) * T * T + std::abs(pf));
   const double miss = std::abs(e.position - pf), target_scale = std::max(1.0, std::abs(pf));
   if (!(miss <= 1e-8 * target_scale)) return;  // never beyond the accuracy
-  if (!(miss <= 1e-9 * target_scale + rounding)) {
+  // Past rounding (1e-12 of the target at least: a phase-synchronized line starts at 0, and its
+  // DOFs' positions are rounded), but not a sizeable part of the change's own motion: a 2.5 ms
+  // change that moves 1e-8 m and ends 2.7e-9 m off a target at 2.77 m is another motion, not a
+  // remainder (it made a recalculation 0.24 ms faster than the trajectory it came from).
+  const double motion = (std::abs(s.velocity) + (std::abs(s.acceleration) + l.jerk * T) * T) * T;
+  const double past = std::min(1e-9, std::max(1e-6 * motion / target_scale, 1e-12)) * target_scale;
+  if (!(miss <= past + rounding)) {
     // The change's end position hangs on the square root of the velocity difference (the duration
     // of its arcs): the rounding a state's velocity carries from its past (a few units in the last
     // place; also from the projection onto a phase-synchronized line) moves it by more than 1e-9
@@ -1300,7 +1313,7 @@ void add_final_velocity_change(const Profile& prefix, const State& s, double pf,
     const double dv = 4.0 * kEps * std::max(std::abs(s.velocity), std::abs(vf));
     const State moved = {s.position, s.velocity + dv, s.acceleration};
     const State e2 = apply(moved, velocity_change(moved.velocity, moved.acceleration, vf, l, true));
-    if (!(miss <= 1e-9 * target_scale + rounding + std::abs(e2.position - e.position))) return;
+    if (!(miss <= past + rounding + std::abs(e2.position - e.position))) return;
   }
   Profile& m = found.scratch;
   m.reset(s);

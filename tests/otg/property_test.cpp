@@ -305,6 +305,28 @@ TEST(OtgProperty, ReversalFromAStateHeadingJustBeyondTheVelocityLimitIsSolved) {
   }
 }
 
+// More found by the soak (all failed before the fixes, the first at the start of session 5 already):
+// - seed 15 problem 195944: a brake from 13.8 m/s² ended 1.2e-15 off amax; the plateau after it,
+//   5,400 s long, turned that into 6.5e-12 m/s, and a recalculation 399 s before the end, holding
+//   the limit itself, missed the target by 2e-8 m and took 11,424 s. Brakes end exactly on the limit.
+// - seeds 52 and 55 (problems 80021, 159269): a 2.5 ms velocity change moving 1e-8 m ended 2.7e-9 m off
+//   a target at 2.77 m and was taken as the remainder of a motion; it is another motion (0.24 ms
+//   faster than the trajectory it was recalculated from). The remainder's allowance for past
+//   rounding is now also bounded by its own motion.
+// - seed 58 problem 106586: a phase-synchronized line ended 2e-8 m off a DOF's target at 1.37 m,
+//   admitted by the positions passed (363 m); the line is now held to each DOF's target accuracy.
+TEST(OtgProperty, SoakProblemsWithLongPlateausAndTinyRemaindersPass) {
+  for (const auto& [seed, index] :
+       {std::pair<std::uint64_t, std::uint64_t>{15, 195944}, {52, 80021}, {55, 159269}, {58, 106586}}) {
+    scenarios::Random r(scenarios::problem_seed(seed, index));
+    const otg::Input in = scenarios::random_problem(Family::edge, r, scenarios::RandomOptions::all());
+    scenarios::PropertyOptions o;
+    o.check.dense_samples = 16;
+    o.consistency_points = 1;
+    EXPECT_EQ(scenarios::check_problem(in, r, o), "") << "seed " << seed << " problem " << index;
+  }
+}
+
 // A DOF cruising exactly on its velocity limit towards its target (found by the soak, seed 12, with
 // a first version of the finer fit next to the NONE range's end): a wiggle below the limit, within
 // the limit's 1e-9 tolerance, is faster by 2.3e-12 s than the cruise. It is no faster in substance
