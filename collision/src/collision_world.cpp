@@ -181,9 +181,9 @@ class BlockMask {
                 static_cast<std::size_t>(x)] = 1;
     }
     // sums_ at (x, y, z): set blocks with indices below x, y and z.
-    stride_y_ = static_cast<std::size_t>(n_[0] + 1);
-    stride_z_ = stride_y_ * static_cast<std::size_t>(n_[1] + 1);
-    sums_.assign(static_cast<std::size_t>(n_[0] + 1) * (n_[1] + 1) * (n_[2] + 1), 0);
+    stride_y_ = static_cast<std::size_t>(n_[0]) + 1;
+    stride_z_ = stride_y_ * (static_cast<std::size_t>(n_[1]) + 1);
+    sums_.assign(stride_z_ * (static_cast<std::size_t>(n_[2]) + 1), 0);
     for (int z = 1; z <= n_[2]; ++z)
       for (int y = 1; y <= n_[1]; ++y)
         for (int x = 1; x <= n_[0]; ++x) {
