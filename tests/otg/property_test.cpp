@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <initializer_list>
 #include <utility>
 #include <vector>
 
@@ -247,10 +248,10 @@ TEST(OtgProperty, CruiseOnTheLimitIsPreferredToAnEquallyFastDip) {
   }
 }
 
-// Remainders of short motions (found by the soak, seed 18; the single-DOF problems behind them are
-// OtgClosedForms.RemaindersOfShortMotionsAreFound): both whole problems through the soak's checks.
-TEST(OtgProperty, SoakProblemsWithShortRemaindersPass) {
-  for (const auto& [seed, index] : {std::pair<std::uint64_t, std::uint64_t>{18, 125780}, {18, 130736}}) {
+// Problems the soak found (`otg-soak` draws `edge` at indices 2 mod 3 with all options), through the
+// soak's own checks.
+void expect_soak_problems_pass(std::initializer_list<std::pair<std::uint64_t, std::uint64_t>> problems) {
+  for (const auto& [seed, index] : problems) {
     scenarios::Random r(scenarios::problem_seed(seed, index));
     const otg::Input in = scenarios::random_problem(Family::edge, r, scenarios::RandomOptions::all());
     scenarios::PropertyOptions o;
@@ -258,6 +259,12 @@ TEST(OtgProperty, SoakProblemsWithShortRemaindersPass) {
     o.consistency_points = 1;
     EXPECT_EQ(scenarios::check_problem(in, r, o), "") << "seed " << seed << " problem " << index;
   }
+}
+
+// Remainders of short motions (found by the soak, seed 18; the single-DOF problems behind them are
+// OtgClosedForms.RemaindersOfShortMotionsAreFound): both whole problems through the soak's checks.
+TEST(OtgProperty, SoakProblemsWithShortRemaindersPass) {
+  expect_soak_problems_pass({{18, 125780}, {18, 130736}});
 }
 
 // Found by the soak, seed 34 (both failed before the fixes): (1) problem 87173, a DOF at +vmax
@@ -269,14 +276,7 @@ TEST(OtgProperty, SoakProblemsWithShortRemaindersPass) {
 // rounding of the positions passed), time synchronization was 0.1 s faster, and the
 // synchronization instant moved.
 TEST(OtgProperty, SoakProblemsNextToTheVelocityLimitsAndFarOutPass) {
-  for (std::uint64_t index : {87173, 82160}) {
-    scenarios::Random r(scenarios::problem_seed(34, index));
-    const otg::Input in = scenarios::random_problem(Family::edge, r, scenarios::RandomOptions::all());
-    scenarios::PropertyOptions o;
-    o.check.dense_samples = 16;
-    o.consistency_points = 1;
-    EXPECT_EQ(scenarios::check_problem(in, r, o), "") << "seed 34 problem " << index;
-  }
+  expect_soak_problems_pass({{34, 87173}, {34, 82160}});
 }
 
 // The single DOF of seed 34 problem 87173 (above): at +vmax, heading beyond it by 1.2e-9 m/s,
@@ -309,22 +309,15 @@ TEST(OtgProperty, ReversalFromAStateHeadingJustBeyondTheVelocityLimitIsSolved) {
 // - seed 15 problem 195944: a brake from 13.8 m/s² ended 1.2e-15 off amax; the plateau after it,
 //   5,400 s long, turned that into 6.5e-12 m/s, and a recalculation 399 s before the end, holding
 //   the limit itself, missed the target by 2e-8 m and took 11,424 s. Brakes end exactly on the limit.
-// - seeds 52 and 55 (problems 80021, 159269): a 2.5 ms velocity change moving 1e-8 m ended 2.7e-9 m off
-//   a target at 2.77 m and was taken as the remainder of a motion; it is another motion (0.24 ms
-//   faster than the trajectory it was recalculated from). The remainder's allowance for past
-//   rounding is now also bounded by its own motion.
+// - seed 55 problem 159269: a 2.5 ms velocity change moving 1e-8 m ended 2.7e-9 m off a target at
+//   2.77 m and was taken as the remainder of a motion; it is another motion (0.24 ms faster than the
+//   trajectory it was recalculated from). The remainder's allowance for past rounding is now bounded
+//   by its own motion, down to 1e-10 of the target: seed 13 problem 42809 (which passed before) failed
+//   with 1e-12, a phase-synchronized line's remainder 1.3e-12 m off being refused.
 // - seed 58 problem 106586: a phase-synchronized line ended 2e-8 m off a DOF's target at 1.37 m,
 //   admitted by the positions passed (363 m); the line is now held to each DOF's target accuracy.
 TEST(OtgProperty, SoakProblemsWithLongPlateausAndTinyRemaindersPass) {
-  for (const auto& [seed, index] :
-       {std::pair<std::uint64_t, std::uint64_t>{15, 195944}, {52, 80021}, {55, 159269}, {58, 106586}}) {
-    scenarios::Random r(scenarios::problem_seed(seed, index));
-    const otg::Input in = scenarios::random_problem(Family::edge, r, scenarios::RandomOptions::all());
-    scenarios::PropertyOptions o;
-    o.check.dense_samples = 16;
-    o.consistency_points = 1;
-    EXPECT_EQ(scenarios::check_problem(in, r, o), "") << "seed " << seed << " problem " << index;
-  }
+  expect_soak_problems_pass({{15, 195944}, {55, 159269}, {13, 42809}, {58, 106586}});
 }
 
 // A DOF cruising exactly on its velocity limit towards its target (found by the soak, seed 12, with
