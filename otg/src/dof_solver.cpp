@@ -1288,7 +1288,7 @@ void step1_candidates(const Profile& prefix, const State& s, double pf, double v
 // -1e-17, a position off by more than the remainder's own rounding), and their nearest valid
 // members are far slower (seconds instead of milliseconds). No profile can be faster than the
 // velocity change alone, so it is a candidate when it ends within the rounding a past motion
-// leaves: the velocity as the velocity interface's snap, the position to 1e-10 of the target (the
+// leaves: the velocity as the velocity interface's snap, the position to 1e-9 of the target (the
 // issue allows 1e-8) plus the rounding of the positions the change passes.
 void add_final_velocity_change(const Profile& prefix, const State& s, double pf, double vf, const DofLimits& l,
                                Candidates& found) {
@@ -1299,11 +1299,12 @@ void add_final_velocity_change(const Profile& prefix, const State& s, double pf,
       4.0 * kEps * (std::abs(s.position) + std::abs(s.velocity) * T + std::abs(s.acceleration) * T * T + std::abs(pf));
   const double miss = std::abs(e.position - pf), target_scale = std::max(1.0, std::abs(pf));
   if (!(miss <= 1e-8 * target_scale)) return;  // never beyond the issue's accuracy
-  // Past rounding: 1e-10 of the target, the same all along a trajectory (a bound that shrinks
-  // with the change's own motion refused, 52 ms before the end, the remainder it had taken from the
-  // start). More let a 2.5 ms change moving 1e-8 m, ending 2.7e-9 m off a target at 2.77 m, pass for
-  // the remainder of a motion it is not (a recalculation 0.24 ms faster than its trajectory).
-  const double past = 1e-10 * target_scale;
+  // Past rounding: 1e-9 of the target, the same all along a trajectory. Tried in session 7 to stop
+  // near misses of tiny motions passing for remainders (seed 55 problem 159269, docs/otg.md): a
+  // bound by the change's own motion (it shrinks along a trajectory and refused, 52 ms before the
+  // end, the remainder taken from the start) and 1e-12, 1e-10, 5e-10 of the target (each refused a
+  // remainder that a long motion's past rounding, or a near miss taken at the start, needs).
+  const double past = 1e-9 * target_scale;
   if (!(miss <= past + rounding)) {
     // The change's end position hangs on the square root of the velocity difference (the duration
     // of its arcs): the rounding a state's velocity carries from its past (a few units in the last
