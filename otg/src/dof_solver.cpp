@@ -1149,17 +1149,23 @@ void step1_polynomial(const Profile& prefix, const State& s, double pf, double v
           const double t1_0 = non_negative((sign * s0 - a0) / J, (s0 + std::abs(a0)) / J);
           auto in_t1 = [&](double t, Profile* out) { return family_none(c, t, out); };
           double t = kNaN, f_t = kNaN;
-          if (!(f_u <= 1e-14 * (1.0 + std::abs(c.pf) + std::abs(c.s.position))) && t1_0 >= 0.0) {
+          auto polish_in_t1 = [&] {
+            if (!(t1_0 >= 0.0)) return;
             const Polished p =
                 polish_root([&](double x) { return in_t1(x, nullptr); }, t1_0, 0.0, t1_max, end_rounding(c));
             t = p.x;
             f_t = std::abs(p.f);
-          }
+          };
+          if (!(f_u <= 1e-14 * (1.0 + std::abs(c.pf) + std::abs(c.s.position)))) polish_in_t1();
           if (f_t < f_u) {
             if (!add_member(c, d, prefix, in_t1, t, target, l, found))
               add_member(c, d, prefix, family, u, target, l, found);
-          } else if (!add_member(c, d, prefix, family, u, target, l, found) && std::isfinite(t)) {
-            add_member(c, d, prefix, in_t1, t, target, l, found);
+          } else if (!add_member(c, d, prefix, family, u, target, l, found)) {
+            // Resolved in u to rounding, yet invalid: next to a1 = 0 the residual's infinite slope in
+            // u lets u drift off the member (1.8e-6 for a first arc of 9e-8 s, from a state cruising
+            // below its limit, whose Step 1 minimum was then 2e-6 relative too long). Polish in t1.
+            if (std::isnan(t)) polish_in_t1();
+            if (std::isfinite(t)) add_member(c, d, prefix, in_t1, t, target, l, found);
           }
         }
       }

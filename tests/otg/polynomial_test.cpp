@@ -286,3 +286,21 @@ TEST(OtgClosedForms, RemaindersOfShortMotionsAreFound) {
     EXPECT_LT(fast.duration(), 0.0792);  // the wiggle up first (0.07916 s), not down first (0.08116 s)
   }
 }
+
+// A state cruising below its velocity limit (a synchronized DOF, seed 69 problem 79164 of the soak):
+// the time-optimal profile's first arc lasts 9e-8 s, so its peak a1 = 7e-7 sits next to the NONE
+// family's branch point (a1 = 0), where the residual's slope in u is infinite. Polished in u to
+// rounding, u drifted 1.8e-6 off the member, which then failed validation; the t1 polish was skipped
+// because u looked resolved, and Step 1 reported a minimum 2e-6 relative too long (a wiggle in the
+// other direction). The reference search finds the member.
+TEST(OtgClosedForms, FirstArcNextToZeroIsFoundAfterTheUPolishFails) {
+  const DofLimits l{10.41160240162422, -1.871715191447529, 10.29208328340086, -17.347413969677106, 7.8688378046980629};
+  const State s{-1.2406131145468211, 2.6617656543280166, 0.0};
+  Profile fast, reference;
+  BlockedIntervals bf, br;
+  ASSERT_TRUE(time_optimal_position(s, 0.35881722814235051, 0.1947177921154879, l, fast, bf));
+  ASSERT_TRUE(time_optimal_position_by_search(s, 0.35881722814235051, 0.1947177921154879, l, reference, br));
+  EXPECT_NEAR(fast.duration(), reference.duration(), 1e-12 * reference.duration());
+  ASSERT_GE(fast.count, 1u);
+  EXPECT_GT(fast.segments[0].jerk, 0.0);  // the short first arc up, not the wiggle down first
+}
