@@ -1305,11 +1305,8 @@ void add_final_velocity_change(const Profile& prefix, const State& s, double pf,
       4.0 * kEps * (std::abs(s.position) + std::abs(s.velocity) * T + std::abs(s.acceleration) * T * T + std::abs(pf));
   const double miss = std::abs(e.position - pf), target_scale = std::max(1.0, std::abs(pf));
   if (!(miss <= 1e-8 * target_scale)) return;  // never beyond the accuracy
-  // Past rounding: 1e-9 of the target, the same all along a trajectory. Tried in session 7 to stop
-  // near misses of tiny motions passing for remainders (seed 55 problem 159269, docs/otg.md): a
-  // bound by the change's own motion (it shrinks along a trajectory and refused, 52 ms before the
-  // end, the remainder taken from the start) and 1e-12, 1e-10, 5e-10 of the target (each refused a
-  // remainder that a long motion's past rounding, or a near miss taken at the start, needs).
+  // Past rounding: 1e-9 of the target, the same all along a trajectory. Tighter allowances, or ones
+  // bounded by the change's own motion, each broke a recalculation (docs/otg.md, Known limits).
   const double past = 1e-9 * target_scale;
   if (!(miss <= past + rounding)) {
     // The change's end position hangs on the square root of the velocity difference (the duration
