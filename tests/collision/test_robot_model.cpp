@@ -231,21 +231,32 @@ TEST(MotionBound, BoundsTheTrueDisplacementOfGeometryPoints) {
   }
 }
 
+namespace {
+
+// A chain of eight revolute joints, one per kind of axis (the six signed unit axes, a general one,
+// an unnormalized one), each joint frame at `xyz` with its own `rpy`.
+std::string axis_chain_urdf(const char* xyz, const char* const (&rpy)[8]) {
+  const char* axes[8] = {"1 0 0", "0 1 0", "0 0 1", "-1 0 0", "0 -1 0", "0 0 -1", "0.3 -0.5 0.8", "1 1 0"};
+  std::string chain = R"(<robot name="axes"><link name="l0"/>)";
+  for (int k = 0; k < 8; ++k) {
+    chain += "<link name=\"l" + std::to_string(k + 1) + "\"/><joint name=\"j" + std::to_string(k) +
+             "\" type=\"revolute\"><parent link=\"l" + std::to_string(k) + "\"/><child link=\"l" +
+             std::to_string(k + 1) + "\"/><origin xyz=\"" + xyz + "\" rpy=\"" + rpy[k] + "\"/><axis xyz=\"" + axes[k] +
+             "\"/><limit lower=\"-3\" upper=\"3\" effort=\"1\" velocity=\"1\"/></joint>";
+  }
+  return chain + "</robot>";
+}
+
+}  // namespace
+
 // The forward kinematics rotates about the usual axes (±x, ±y, ±z) by two columns only; every
 // link pose must equal the plain composition X_WP·X_PJ·R(axis, q) (AngleAxis), also for tilted
 // axes, on the shipped robots and on a chain with every kind of axis.
 TEST(ForwardKinematics, AxisAlignedJointsMatchTheGeneralRotation) {
-  std::string chain = R"(<robot name="axes"><link name="l0"/>)";
-  const char* axes[] = {"1 0 0", "0 1 0", "0 0 1", "-1 0 0", "0 -1 0", "0 0 -1", "0.3 -0.5 0.8", "1 1 0"};
-  for (int k = 0; k < 8; ++k) {
-    chain += "<link name=\"l" + std::to_string(k + 1) + "\"/><joint name=\"j" + std::to_string(k) +
-             "\" type=\"revolute\"><parent link=\"l" + std::to_string(k) + "\"/><child link=\"l" +
-             std::to_string(k + 1) + "\"/><origin xyz=\"0.1 0.2 0.3\" rpy=\"0.4 -0.5 0.6\"/><axis xyz=\"" + axes[k] +
-             "\"/><limit lower=\"-3\" upper=\"3\" effort=\"1\" velocity=\"1\"/></joint>";
-  }
-  chain += "</robot>";
+  const char* rpy[8] = {"0.4 -0.5 0.6", "0.4 -0.5 0.6", "0.4 -0.5 0.6", "0.4 -0.5 0.6",
+                        "0.4 -0.5 0.6", "0.4 -0.5 0.6", "0.4 -0.5 0.6", "0.4 -0.5 0.6"};
   std::vector<RobotModel> models;
-  models.push_back(RobotModel::from_urdf_string(chain));
+  models.push_back(RobotModel::from_urdf_string(axis_chain_urdf("0.1 0.2 0.3", rpy)));
   for (const char* file : {"arm6.urdf", "base.urdf", "drone.urdf", "mobile_manipulator.urdf"})
     models.push_back(RobotModel::from_urdf_file(kRobots / file));
   REFLEXPLAN_SEEDED(21);
@@ -281,18 +292,9 @@ TEST(ForwardKinematics, AxisAlignedJointsMatchTheGeneralRotation) {
 // pose must equal (==) that of the full products X_WP·X_PJ with the same column rotations, also at
 // configurations with exact zeros and right angles.
 TEST(ForwardKinematics, SkippedIdentityProductsChangeNoValue) {
-  std::string chain = R"(<robot name="axes"><link name="l0"/>)";
-  const char* axes[] = {"1 0 0", "0 1 0", "0 0 1", "-1 0 0", "0 -1 0", "0 0 -1", "0.3 -0.5 0.8", "1 1 0"};
-  const char* rpy[] = {"0 0 0", "0 0 0", "0.4 -0.5 0.6", "0 0 0", "0 0 0", "0 0 1.5707963267948966", "0 0 0", "0 0 0"};
-  for (int k = 0; k < 8; ++k) {
-    chain += "<link name=\"l" + std::to_string(k + 1) + "\"/><joint name=\"j" + std::to_string(k) +
-             "\" type=\"revolute\"><parent link=\"l" + std::to_string(k) + "\"/><child link=\"l" +
-             std::to_string(k + 1) + "\"/><origin xyz=\"0.1 -0.2 0.3\" rpy=\"" + rpy[k] + "\"/><axis xyz=\"" + axes[k] +
-             "\"/><limit lower=\"-3\" upper=\"3\" effort=\"1\" velocity=\"1\"/></joint>";
-  }
-  chain += "</robot>";
+  const char* rpy[8] = {"0 0 0", "0 0 0", "0.4 -0.5 0.6", "0 0 0", "0 0 0", "0 0 1.5707963267948966", "0 0 0", "0 0 0"};
   std::vector<RobotModel> models;
-  models.push_back(RobotModel::from_urdf_string(chain));
+  models.push_back(RobotModel::from_urdf_string(axis_chain_urdf("0.1 -0.2 0.3", rpy)));
   for (const char* file : {"arm6.urdf", "base.urdf", "drone.urdf", "mobile_manipulator.urdf"})
     models.push_back(RobotModel::from_urdf_file(kRobots / file));
   RobotModelOptions ros;  // mimic joints and rotated joint frames
