@@ -183,8 +183,9 @@ bool phase_synchronize(const Input& in, Trajectory& traj, bool& nothing_moves) {
     for (std::size_t i = 0; i < n; ++i) {
       if (!in.enabled[i] || velocity_interface) continue;
       const double reached = in.current_position[i] + dir[i] * e.position;
-      const double allowed = 1e-8 * std::max(1.0, std::abs(in.target_position[i])) +
-                             8.0 * kEps * (std::abs(in.current_position[i]) + std::abs(dir[i]) * (magnitude + span));
+      const double allowed = detail::target_accuracy(in.target_position[i],
+                                                     std::abs(in.current_position[i]) + std::abs(dir[i]) * magnitude,
+                                                     std::abs(dir[i]) * span);
       if (std::abs(reached - in.target_position[i]) > allowed) return false;
       if (std::abs(dir[i] * e.velocity - in.target_velocity[i]) >
           1e-8 * std::max(1.0, std::abs(in.target_velocity[i]))) {

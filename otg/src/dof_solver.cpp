@@ -409,7 +409,7 @@ bool valid_profile(const Profile& p, const Target& target, const DofLimits& l, b
     // passed: a long motion's span (1e-11 of 5e5 m) would otherwise admit a member 2e-6 off.
     const double miss = std::abs(s.position - target.position);
     const bool hit = !(miss > 1e-8 * std::max(1.0, magnitude) || miss > 1e-11 * span + 1e-12 * magnitude + 1e-300 ||
-                       miss > 1e-8 * std::max(1.0, std::abs(target.position)) + 8.0 * kEps * (span + magnitude));
+                       miss > target_accuracy(target.position, magnitude, span));
     if (on_target) {
       *on_target = hit;
     } else if (!hit) {

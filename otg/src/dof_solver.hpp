@@ -1,6 +1,8 @@
 #pragma once
 // Internal: the single-DOF problems every synchronized trajectory is made of (seed ch. 4, 5).
 
+#include <algorithm>
+#include <cmath>
 #include <limits>
 
 #include "reflexplan/otg/profile.hpp"
@@ -10,6 +12,13 @@ namespace reflexplan::otg::detail {
 
 /// The spacing of doubles at 1: rounding of a value x is about kEps·|x|.
 inline constexpr double kEps = std::numeric_limits<double>::epsilon();
+
+/// How far (m or rad) a profile's end may miss its target position: the 1e-8 of the target,
+/// plus the rounding of the position magnitudes (`magnitude`) and of the displacement (`span`) the
+/// motion passes on the way.
+inline double target_accuracy(double target, double magnitude, double span) {
+  return 1e-8 * std::max(1.0, std::abs(target)) + 8.0 * kEps * (span + magnitude);
+}
 
 /// Kinematic limits of one DOF: vmin < 0 < vmax, amin < 0 < amax, jerk > 0.
 struct DofLimits {
