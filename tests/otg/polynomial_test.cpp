@@ -81,14 +81,20 @@ TEST(OtgPolynomial, DoubleRootsAreFound) {
   }
 }
 
+// A polynomial of `degree` with coefficients U(-1, 1), the constant term scaled by `constant_scale`.
+Poly random_polynomial(int degree, double constant_scale, std::mt19937_64& g) {
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  Poly p;
+  p.degree = degree;
+  for (int k = 0; k <= p.degree; ++k) p.c[k] = U(g) * (k == 0 ? constant_scale : 1.0);
+  return p;
+}
+
 TEST(OtgPolynomial, FitAtChebyshevNodesReproducesThePolynomial) {
   REFLEXPLAN_SEEDED(9);
   std::mt19937_64 g(seed);
-  std::uniform_real_distribution<double> U(-1.0, 1.0);
   for (int trial = 0; trial < 2000; ++trial) {
-    Poly p;
-    p.degree = trial % (Poly::kMaxDegree + 1);
-    for (int k = 0; k <= p.degree; ++k) p.c[k] = U(g);
+    Poly p = random_polynomial(trial % (Poly::kMaxDegree + 1), 1.0, g);
     p.c[0] = 0.0;  // a root at 0, so the exclusion cannot apply
     Poly fitted;
     double ends[3];
@@ -103,12 +109,9 @@ TEST(OtgPolynomial, FitAtChebyshevNodesReproducesThePolynomial) {
 TEST(OtgPolynomial, ExclusionNeverDropsARoot) {
   REFLEXPLAN_SEEDED(10);
   std::mt19937_64 g(seed);
-  std::uniform_real_distribution<double> U(-1.0, 1.0);
   int excluded = 0;
   for (int trial = 0; trial < 20000; ++trial) {
-    Poly p;
-    p.degree = 1 + trial % Poly::kMaxDegree;
-    for (int k = 0; k <= p.degree; ++k) p.c[k] = U(g) * (k == 0 ? 3.0 : 1.0);
+    const Poly p = random_polynomial(1 + trial % Poly::kMaxDegree, 3.0, g);
     Poly fitted;
     if (fit_polynomial([&](double x) { return p(x); }, p.degree, fitted)) continue;
     ++excluded;
@@ -125,9 +128,7 @@ TEST(OtgPolynomial, BernsteinExclusionKeepsItsMargin) {
   std::uniform_real_distribution<double> U(-1.0, 1.0);
   int apart = 0;
   for (int trial = 0; trial < 20000; ++trial) {
-    Poly p;
-    p.degree = 3 + trial % 2;
-    for (int k = 0; k <= p.degree; ++k) p.c[k] = U(g) * (k == 0 ? 2.0 : 1.0);
+    const Poly p = random_polynomial(3 + trial % 2, 2.0, g);
     const double r = 1.0 + 1e-9, margin = 1e-3 * std::abs(U(g));
     if (!poly_detail::bernstein_apart(p, r, margin)) continue;
     ++apart;
