@@ -247,6 +247,27 @@ std::string axis_chain_urdf(const char* xyz, const char* const (&rpy)[8]) {
   return chain + "</robot>";
 }
 
+// Reference link poses, composed plainly: X_WP·X_PJ, then the joint's motion (a mimic joint's value
+// from its leader); `rotate(X, joint, angle)` turns a revolute joint's child frame.
+template <class Rotate>
+std::vector<Eigen::Isometry3d> reference_poses(const RobotModel& m, const std::vector<double>& q, Rotate&& rotate) {
+  std::vector<Eigen::Isometry3d> ref(m.links().size(), Eigen::Isometry3d::Identity());
+  for (const Joint& j : m.joints()) {
+    Eigen::Isometry3d Xc = ref[static_cast<std::size_t>(j.parent_link)] * j.X_PJ;
+    if (j.type != JointType::kFixed) {
+      const double v = j.dof >= 0 ? q[static_cast<std::size_t>(j.dof)]
+                                  : j.mimic_multiplier * q[static_cast<std::size_t>(j.mimic_dof)] + j.mimic_offset;
+      if (j.type == JointType::kPrismatic) {
+        Xc.translation() += Xc.linear() * (v * j.axis);
+      } else {
+        rotate(Xc, j, v);
+      }
+    }
+    ref[static_cast<std::size_t>(j.child_link)] = Xc;
+  }
+  return ref;
+}
+
 }  // namespace
 
 // The forward kinematics rotates about the usual axes (±x, ±y, ±z) by two columns only; every
@@ -267,20 +288,9 @@ TEST(ForwardKinematics, AxisAlignedJointsMatchTheGeneralRotation) {
       std::vector<double> q(m.dof());
       for (double& v : q) v = U(g);
       const auto X = m.forward_kinematics(q);
-      std::vector<Eigen::Isometry3d> ref(m.links().size(), Eigen::Isometry3d::Identity());
-      for (const Joint& j : m.joints()) {
-        Eigen::Isometry3d Xc = ref[static_cast<std::size_t>(j.parent_link)] * j.X_PJ;
-        if (j.type != JointType::kFixed) {
-          const double v = j.dof >= 0 ? q[static_cast<std::size_t>(j.dof)]
-                                      : j.mimic_multiplier * q[static_cast<std::size_t>(j.mimic_dof)] + j.mimic_offset;
-          if (j.type == JointType::kPrismatic) {
-            Xc.translation() += Xc.linear() * (v * j.axis);
-          } else {
-            Xc.linear() = Xc.linear() * Eigen::AngleAxisd(v, j.axis).toRotationMatrix();
-          }
-        }
-        ref[static_cast<std::size_t>(j.child_link)] = Xc;
-      }
+      const auto ref = reference_poses(m, q, [](Eigen::Isometry3d& Xc, const Joint& j, double v) {
+        Xc.linear() = Xc.linear() * Eigen::AngleAxisd(v, j.axis).toRotationMatrix();
+      });
       for (std::size_t l = 0; l < ref.size(); ++l)
         ASSERT_NEAR((X[l].matrix() - ref[l].matrix()).norm(), 0.0, 1e-12)
             << m.name() << " link " << l << " trial " << trial;
@@ -310,29 +320,21 @@ TEST(ForwardKinematics, SkippedIdentityProductsChangeNoValue) {
       std::vector<double> q(m.dof());
       for (double& v : q) v = trial % 3 == 0 ? special[g() % 6] : U(g);
       const auto X = m.forward_kinematics(q);
-      std::vector<Eigen::Isometry3d> ref(m.links().size(), Eigen::Isometry3d::Identity());
-      for (const Joint& j : m.joints()) {
-        Eigen::Isometry3d Xc = ref[static_cast<std::size_t>(j.parent_link)] * j.X_PJ;
-        if (j.type != JointType::kFixed) {
-          const double v = j.dof >= 0 ? q[static_cast<std::size_t>(j.dof)]
-                                      : j.mimic_multiplier * q[static_cast<std::size_t>(j.mimic_dof)] + j.mimic_offset;
-          int k = -1;
-          for (int i = 0; i < 3; ++i)
-            if (j.axis[i] == 1.0 || j.axis[i] == -1.0) k = i;
-          if (j.type == JointType::kPrismatic) {
-            Xc.translation() += Xc.linear() * (v * j.axis);
-          } else if (k < 0 || j.axis.squaredNorm() != 1.0) {
-            Xc.linear() = Xc.linear() * Eigen::AngleAxisd(v, j.axis).toRotationMatrix();
-          } else {
-            const double c = std::cos(v), s = j.axis[k] * std::sin(v);
-            const int a = (k + 1) % 3, b = (k + 2) % 3;
-            const Eigen::Vector3d La = Xc.linear().col(a), Lb = Xc.linear().col(b);
-            Xc.linear().col(a) = c * La + s * Lb;
-            Xc.linear().col(b) = c * Lb - s * La;
-          }
+      // The same column rotations about coordinate axes as the model, AngleAxis otherwise.
+      const auto ref = reference_poses(m, q, [](Eigen::Isometry3d& Xc, const Joint& j, double v) {
+        int k = -1;
+        for (int i = 0; i < 3; ++i)
+          if (j.axis[i] == 1.0 || j.axis[i] == -1.0) k = i;
+        if (k < 0 || j.axis.squaredNorm() != 1.0) {
+          Xc.linear() = Xc.linear() * Eigen::AngleAxisd(v, j.axis).toRotationMatrix();
+          return;
         }
-        ref[static_cast<std::size_t>(j.child_link)] = Xc;
-      }
+        const double c = std::cos(v), s = j.axis[k] * std::sin(v);
+        const int a = (k + 1) % 3, b = (k + 2) % 3;
+        const Eigen::Vector3d La = Xc.linear().col(a), Lb = Xc.linear().col(b);
+        Xc.linear().col(a) = c * La + s * Lb;
+        Xc.linear().col(b) = c * Lb - s * La;
+      });
       for (std::size_t l = 0; l < ref.size(); ++l)
         for (int e = 0; e < 16; ++e)
           ASSERT_EQ(X[l].matrix()(e), ref[l].matrix()(e)) << m.name() << " link " << l << " trial " << trial;
