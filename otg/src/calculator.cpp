@@ -269,8 +269,23 @@ Result calculate(const Input& in, Trajectory& traj, std::string* reason) {
   // An interval that begins at the DOF's own minimum comes from the rule that an even number of
   // Step 1 solutions means an isolated fastest one; it can also mean a solution Step 1 missed near
   // the minimum (e.g. a state on the last arc of a profile, whose minimum is known only to the
-  // square root of its rounding). There a direct Step 2 attempt decides: a valid profile of the
-  // duration proves the duration is not blocked.
+  // square root of its rounding). And an interval narrower than the rounding of the positions
+  // resolves (see unresolved) may be a touching double root split in two. There a direct Step 2
+  // attempt decides: a valid profile of the duration proves the duration is not blocked.
+  //
+  // A double root of the end position in the duration, f ≈ c·(T - T*)², is split by the rounding δ
+  // of the positions into two roots sqrt(δ/c) apart; relative to T that is about the square root
+  // of δ over the motion's own extent (a 5e-11 m motion at 2.5 m: a spurious interval of 3e-3 of
+  // its duration, inside which a valid profile exists).
+  auto unresolved = [&](std::size_t i, const Interval& iv) {
+    const Profile& p = traj.profiles[i];  // the time-optimal profile (Step 2 has not run yet)
+    double extent = std::abs(in.target_position[i] - p.start.position);
+    for (std::size_t k = 0; k < p.count; ++k)
+      extent = std::max(extent, std::abs(p.ends[k].position - p.start.position));
+    const double magnitude = std::max(std::abs(p.start.position), std::abs(in.target_position[i]));
+    const double resolution = 8.0 * std::sqrt(kEps * (magnitude + extent) / std::max(extent, 1e-300));
+    return iv.end - iv.begin <= resolution * iv.end;
+  };
   auto reachable = [&](std::size_t i, double T) {
     if (velocity_interface) return false;
     Profile probe;
@@ -285,7 +300,7 @@ Result calculate(const Input& in, Trajectory& traj, std::string* reason) {
         if (b.blocks(t_sync) && t_sync > b.intervals[k].begin && t_sync < b.intervals[k].end) {
           const bool from_minimum =
               std::abs(b.intervals[k].begin - traj.min_durations[i]) <= 1e-12 * std::max(1.0, t_sync);
-          if (from_minimum && reachable(i, t_sync)) {
+          if ((from_minimum || unresolved(i, b.intervals[k])) && reachable(i, t_sync)) {
             b.intervals[k].begin = t_sync;  // reported as known: blocked, if at all, only after t_sync
             continue;
           }

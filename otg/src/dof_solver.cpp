@@ -350,6 +350,7 @@ bool valid_profile(const Profile& p, const Target& target, const DofLimits& l, b
   double magnitude = std::max(std::abs(s.position), std::abs(target.position));
   double span = 0.0;  // the scale of the displacement itself
   double a_scale = 1.0, v_scale = 1.0, p_scale = 1.0;
+  double elapsed = 0.0;  // s, to the end of the segment checked
   bool returning = s.velocity > l.vmax + vtol_hi || s.velocity < l.vmin - vtol_lo;
   double worst = s.velocity;
   auto velocity_ok = [&](double v) {
@@ -381,13 +382,20 @@ bool valid_profile(const Profile& p, const Target& target, const DofLimits& l, b
     const double t = seg.duration;
     const double amag = std::max(std::abs(s.acceleration), std::abs(e.acceleration));
     const double vmag = std::max(std::abs(s.velocity), std::abs(e.velocity));
-    const double jt = l.jerk * t;
+    const double jt = std::abs(seg.jerk) * t;
     a_scale = std::max(std::max(a_scale, amag), jt);
     v_scale = std::max(std::max(v_scale, vmag), std::max(amag * t, jt * t));
     p_scale = std::max(std::max(std::max(p_scale, std::abs(s.position)), std::abs(e.position)),
                        std::max(vmag * t, amag * t * t));
+    // An acceleration reached by an arc is known only to the rounding of the accelerations the arc
+    // passed (eps·a_scale): held until here, that moves the velocity by up to eps·a_scale·elapsed,
+    // which no choice of durations avoids (a plateau of 3e-6 m/s² reached from -7.8 m/s² and held
+    // for 1.4e5 s: 9e-11 m/s). A hold's own scale has no jerk in it: with the jerk limit's J·t, an
+    // acceleration error of 1e-7 m/s² passed after a hold of 1.5e8 s.
+    elapsed += t;
+    const double v_error = std::abs(e.velocity - stored.velocity);
     if (std::abs(e.acceleration - stored.acceleration) > 1e-12 * a_scale ||
-        std::abs(e.velocity - stored.velocity) > 1e-11 * v_scale ||
+        (v_error > 1e-11 * v_scale && v_error > 1e-11 * v_scale + 8.0 * kEps * a_scale * elapsed) ||
         std::abs(e.position - stored.position) > 1e-11 * p_scale) {
       return false;
     }

@@ -146,7 +146,34 @@ std::string check_problem(const otg::Input& in, Random& random, const PropertyOp
         return "[reversal] DOF " + std::to_string(i) + ": time-reversed problem failed: " + otg::to_string(rr) + ": " +
                reason + " " + otg_input_line(rev);
       }
-      if (!close(rt.min_durations[0], traj.min_durations[i], o.check.time_tolerance)) {
+      // Two valid solutions can differ by what the limits' tolerance buys: a velocity up to
+      // tol·max(1, |V|) beyond a limit V that the motion reaches shortens it by up to that fraction
+      // of |V| (seed 28 problem 112367: a reversal between limits of 0.114 m/s, whose reversed
+      // problem ends with an arc 4e-10 m/s past the limit, 1.7e-9 of the duration faster than the
+      // forward's cruise on the limit). Likewise for the acceleration limits.
+      const double md = traj.min_durations[i];
+      const otg::Profile& forward = traj.profiles[i];
+      const otg::Profile& backward = rt.profiles[0];
+      auto gain = [&](double limit, auto&& reached) {
+        const double tol = o.check.limit_tolerance * std::max(1.0, std::abs(limit));
+        for (std::size_t k = 0; k < forward.count; ++k)
+          if (reached(forward.ends[k], 1.0, limit, 2.0 * tol)) return tol / std::abs(limit);
+        for (std::size_t k = 0; k < backward.count; ++k)
+          if (reached(backward.ends[k], -1.0, limit, 2.0 * tol)) return tol / std::abs(limit);
+        return 0.0;
+      };
+      // The reversed motion runs backwards: its velocities are negated, its accelerations are not.
+      auto velocity_at = [](const otg::State& s, double sign, double limit, double tol) {
+        return std::abs(sign * s.velocity - limit) <= tol;
+      };
+      auto acceleration_at = [](const otg::State& s, double, double limit, double tol) {
+        return std::abs(s.acceleration - limit) <= tol;
+      };
+      const double allowed =
+          o.check.time_tolerance * std::max(1.0, md) +
+          md * (gain(vmax, velocity_at) + gain(vmin, velocity_at) + gain(in.max_acceleration[i], acceleration_at) +
+                gain(in.min_acceleration_of(i), acceleration_at));
+      if (!(std::abs(rt.min_durations[0] - md) <= allowed)) {
         return "[reversal] DOF " + std::to_string(i) + ": min_duration " + num(traj.min_durations[i]) +
                ", time-reversed problem " + num(rt.min_durations[0]) + " " + otg_input_line(rev);
       }

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdint>
 #include <initializer_list>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -250,10 +251,17 @@ TEST(OtgProperty, CruiseOnTheLimitIsPreferredToAnEquallyFastDip) {
 
 // Problems the soak found (`otg-soak` draws `edge` at indices 2 mod 3 with all options), through the
 // soak's own checks.
+// The soak's problem `index` of `seed`: its families in turn (ruckig, book, edge), all options.
+otg::Input soak_problem(std::uint64_t seed, std::uint64_t index, scenarios::Random& r) {
+  r = scenarios::Random(scenarios::problem_seed(seed, index));
+  const Family family = index % 3 == 0 ? Family::ruckig : index % 3 == 1 ? Family::book : Family::edge;
+  return scenarios::random_problem(family, r, scenarios::RandomOptions::all());
+}
+
 void expect_soak_problems_pass(std::initializer_list<std::pair<std::uint64_t, std::uint64_t>> problems) {
   for (const auto& [seed, index] : problems) {
-    scenarios::Random r(scenarios::problem_seed(seed, index));
-    const otg::Input in = scenarios::random_problem(Family::edge, r, scenarios::RandomOptions::all());
+    scenarios::Random r(0);
+    const otg::Input in = soak_problem(seed, index, r);
     scenarios::PropertyOptions o;
     o.check.dense_samples = 16;
     o.consistency_points = 1;
@@ -317,6 +325,59 @@ TEST(OtgProperty, ReversalFromAStateHeadingJustBeyondTheVelocityLimitIsSolved) {
 //   admitted by the positions passed (363 m); the line is now held to each DOF's target accuracy.
 TEST(OtgProperty, SoakProblemsWithLongPlateausAndTinyRemaindersPass) {
   expect_soak_problems_pass({{15, 195944}, {58, 106586}, {46, 185945}, {4, 79562}, {16, 64610}, {13, 42809}});
+}
+
+// Motions of years (found by the soak; both failed before the fix): each segment's integrated end
+// was compared with its stored exact end to a scale that counted a hold's duration times the jerk
+// limit, so after a hold of 1.5e8 s any acceleration error passed (1e-7 m/s² and more).
+// - seed 59 problem 25043: with a minimum duration of 1.5e8 s, Step 2 took a blend of two members
+//   whose stored states were exact but whose segments, integrated alone (as the output is used),
+//   carried 5e-12 m/s² into the hold and ended 6e4 m off the target.
+// - seed 64 problem 56072: recalculated 3.4e8 s into a motion, a DOF's segments ended 1.5e-8 m/s off
+//   its target velocity.
+// A hold now scales by its own (zero) jerk; the velocity may still carry the rounding of the
+// accelerations passed over the time elapsed (eps·a·t), which no durations avoid.
+TEST(OtgProperty, SoakProblemsOfYearsEndOnTarget) {
+  expect_soak_problems_pass({{59, 25043}, {64, 56072}});
+  // The first one's Step 2 at its probed minimum duration, checked directly.
+  scenarios::Random r(0);
+  otg::Input in = soak_problem(59, 25043, r);
+  in.minimum_duration = 150969303.71389252;
+  otg::Trajectory t(in.dofs());
+  std::string reason;
+  ASSERT_FALSE(otg::is_error(otg::calculate(in, t, &reason))) << reason;
+  EXPECT_EQ(scenarios::check_trajectory(in, t), "");
+}
+
+// Time reversals between the velocity limits (found by the soak, seeds 28 and 70): a DOF going from
+// +vmax to -vmax (0.114 m/s) over 4.4e-5 m takes 6.55727390 s (a velocity change and a cruise on the
+// limit), its time reversal 1.7e-9 of that less, with a last arc 4e-10 m/s past the limit, within
+// the tolerance the limits are held to. Both are valid; the soak's reversal check allows what the
+// tolerance of a limit the motion reaches buys (tol/|V| of the duration) and failed without that.
+TEST(OtgProperty, SoakProblemsReversedBetweenTheVelocityLimitsPass) {
+  expect_soak_problems_pass({{28, 112367}, {70, 75923}});
+}
+
+// Motions of a few 1e-11 m, or less, at positions of metres (found by the soak, seeds 41, 52, 62):
+// the end position as a function of the duration touches the target (a double root), and the
+// rounding of the positions splits the touching point into two solutions 3e-3 of the duration
+// apart (20 % for a motion of 1e-15 m). Step 1 reported the gap as a blocked interval, though valid
+// profiles of those durations exist: time synchronization took the interval's end, phase
+// synchronization a duration inside it. An interval narrower than the positions resolve is now
+// probed by Step 2 where the synchronization time falls into it.
+TEST(OtgProperty, SoakProblemsWithIntervalsBelowThePositionResolutionPass) {
+  expect_soak_problems_pass({{41, 139884}, {52, 80021}, {62, 147369}, {62, 157346}});
+  // Seed 52 problem 80021 directly: one DOF at its target at rest with a = 3.8e-4 m/s², whose two
+  // Step 1 solutions at 5.8300e-4 s and 5.8491e-4 s enclose the probed minimum duration.
+  scenarios::Random r(0);
+  otg::Input in = soak_problem(52, 80021, r);
+  in.synchronization = otg::Synchronization::time;
+  in.minimum_duration = 0.00058301627135855369;
+  otg::Trajectory t(in.dofs());
+  std::string reason;
+  ASSERT_FALSE(otg::is_error(otg::calculate(in, t, &reason))) << reason;
+  EXPECT_EQ(t.duration, *in.minimum_duration);
+  EXPECT_EQ(scenarios::check_trajectory(in, t), "");
 }
 
 // A DOF cruising exactly on its velocity limit towards its target (found by the soak, seed 12, with
