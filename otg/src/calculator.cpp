@@ -171,11 +171,14 @@ bool phase_synchronize(const Input& in, Trajectory& traj, bool& nothing_moves) {
   {
     const State e = line_profile.end();
     double magnitude = 1.0, span = 0.0;
+    double v_peak = std::abs(line_profile.start.velocity), a_peak = std::abs(line_profile.start.acceleration);
     State from = line_profile.start;
     for (std::size_t k = 0; k < line_profile.count; ++k) {
       const State& to = line_profile.ends[k];
       const double t = line_profile.segments[k].duration;
       magnitude = std::max(magnitude, std::abs(to.position));
+      v_peak = std::max(v_peak, std::abs(to.velocity));
+      a_peak = std::max(a_peak, std::abs(to.acceleration));
       span += std::max(std::abs(from.velocity), std::abs(to.velocity)) * t +
               std::max(std::abs(from.acceleration), std::abs(to.acceleration)) * t * t;
       from = to;
@@ -197,16 +200,23 @@ bool phase_synchronize(const Input& in, Trajectory& traj, bool& nothing_moves) {
     // miss the target by 1e-12·T. The line is taken only where that stays rounding: of the target,
     // or of the positions the DOF passes (a state fed back 2e5 m out on a line to a target at 4 m
     // carries 1e-14 m/s of rounding, 2e-10 m over the 15,600 s left; taking time synchronization
-    // from there instead broke the synchronization instant by 0.1 s).
+    // from there instead broke the synchronization instant by 0.1 s). Nor beyond what the segments
+    // themselves resolve: an acceleration they reach is known to eps·a, and held over T it moves the
+    // end by eps·a·T²/2 whatever the start (a state fed back 4,100 s before the end with its
+    // acceleration 3 ulps off the line creeps 1.8e-10 m, 1e-10 of its target plus the positions'
+    // rounding was refused, and time synchronization was 0.01 s faster than the line taken before).
     const double T = line_profile.duration();
     for (std::size_t i = 0; i < n; ++i) {
       if (!in.enabled[i]) continue;
       const double dv0 = std::abs(in.current_velocity[i] - dir[i] * s_v0);
       const double da0 = std::abs(in.current_acceleration[i] - dir[i] * s_a0);
       const double miss_v = dv0 + da0 * T, miss_p = dv0 * T + 0.5 * da0 * T * T;
-      if (miss_v > 1e-10 * std::max(1.0, std::abs(in.target_velocity[i]))) return false;
+      const double resolved_v = 2.0 * kEps * std::abs(dir[i]) * a_peak * T;
+      const double resolved_p = 2.0 * kEps * std::abs(dir[i]) * (v_peak * T + 0.5 * a_peak * T * T);
+      if (miss_v > 1e-10 * std::max(1.0, std::abs(in.target_velocity[i])) + resolved_v) return false;
       const double passed = std::max(std::abs(in.current_position[i]), std::abs(dir[i]) * magnitude);
-      if (!velocity_interface && miss_p > 1e-10 * std::max(1.0, std::abs(in.target_position[i])) + 8.0 * kEps * passed)
+      if (!velocity_interface &&
+          miss_p > 1e-10 * std::max(1.0, std::abs(in.target_position[i])) + 8.0 * kEps * passed + resolved_p)
         return false;
     }
   }

@@ -339,7 +339,10 @@ struct Target {
 // True when `p` (already in original coordinates) stays within the limits from its first segment on
 // and ends at the target. Segment durations must be finite and non-negative.
 // With `on_target` given, the end position is not a condition of the result but reported there.
-bool valid_profile(const Profile& p, const Target& target, const DofLimits& l, bool* on_target = nullptr) {
+// With `excess` given, it receives how far (m/s, >= 0) the velocity goes beyond the limits
+// themselves, within their tolerance (not counting a start outside them on its way back).
+bool valid_profile(const Profile& p, const Target& target, const DofLimits& l, bool* on_target = nullptr,
+                   double* excess = nullptr) {
   const double vtol_hi = limit_tolerance(l.vmax), vtol_lo = limit_tolerance(l.vmin);
   const double atol_hi = limit_tolerance(l.amax), atol_lo = limit_tolerance(l.amin);
   // A profile that starts after a brake may begin slightly outside the velocity limits, heading
@@ -353,9 +356,11 @@ bool valid_profile(const Profile& p, const Target& target, const DofLimits& l, b
   double elapsed = 0.0;  // s, to the end of the segment checked
   bool returning = s.velocity > l.vmax + vtol_hi || s.velocity < l.vmin - vtol_lo;
   double worst = s.velocity;
+  double beyond = 0.0;
   auto velocity_ok = [&](double v) {
     if (v <= l.vmax + vtol_hi && v >= l.vmin - vtol_lo) {
       returning = false;
+      beyond = std::max(beyond, std::max(v - l.vmax, l.vmin - v));
       return true;
     }
     if (!returning) return false;
@@ -424,6 +429,7 @@ bool valid_profile(const Profile& p, const Target& target, const DofLimits& l, b
       return false;
     }
   }
+  if (excess) *excess = beyond;
   return true;
 }
 
@@ -624,7 +630,8 @@ bool braked_only_exactly(const State& start, const DofLimits& l) {
 struct Candidates {
   static constexpr int kMax = 48;
   explicit Candidates(Profile& out) : best(out) {}
-  Profile& best;  // the caller's output (a Profile is large to clear and to copy)
+  Profile& best;             // the caller's output (a Profile is large to clear and to copy)
+  double best_excess = 0.0;  // its velocity beyond the limits, within their tolerance (m/s)
   std::array<double, kMax> durations;
   int count = 0;
   Profile scratch;  // the member being built (reused: a Profile is large to clear)
@@ -634,11 +641,17 @@ struct Candidates {
 // equally fast to rounding are the same optimum in different families (a cruise on the velocity
 // limit, or a velocity dip of 1e-5 s whose position loss is below rounding): the one with fewer
 // segments is kept, since a recalculation from its states can reproduce it (a dip's arcs hang on
-// the square root of a velocity difference of 1e-11, resolved only to 1e-4 of itself).
-bool replaces_best(const Candidates& found, double duration, std::size_t segments) {
+// the square root of a velocity difference of 1e-11, resolved only to 1e-4 of itself). Of equally
+// many segments, the one that stays within the limits themselves is kept: a reversal from +vmax to
+// -vmax whose last arc dips 8e-12 m/s past -vmax (within the tolerance) is as fast as the velocity
+// change with a cruise of 4e-6 s on -vmax, but from its states, on the limit, no member dips past
+// it again, and a recalculation took 19 s instead of 2 s; the cruise is reproduced.
+bool replaces_best(const Candidates& found, double duration, std::size_t segments, double excess) {
   if (found.count == 0) return true;
   const double best = found.best.duration(), tie = std::max(1e-12 * std::max(1.0, best), 1e-9 * best);
-  return duration < best - tie || (duration <= best + tie && segments < found.best.count);
+  if (duration < best - tie) return true;
+  if (!(duration <= best + tie)) return false;
+  return segments < found.best.count || (segments == found.best.count && excess < found.best_excess);
 }
 
 // ---- Step 1 families (up direction, mirrored coordinates) ----
@@ -773,10 +786,11 @@ bool family_vel(const Step1Context& c, Profile& out) {
 // Records a validated member (built in coordinates mirrored by d, after `prefix`) as a candidate: the
 // profile in original coordinates (the brake prefix, then the member) is assembled only when it is the
 // fastest so far.
-void record_candidate(const Profile& prefix, const Profile& member, double d, Candidates& found) {
+void record_candidate(const Profile& prefix, const Profile& member, double d, double excess, Candidates& found) {
   double duration = prefix.duration();  // summed in the order Profile::duration() sums
   for (std::size_t k = 0; k < member.count; ++k) duration += member.segments[k].duration;
-  if (replaces_best(found, duration, prefix.count + member.count)) {
+  if (replaces_best(found, duration, prefix.count + member.count, excess)) {
+    found.best_excess = excess;
     found.best.reset(prefix.start);  // copying only the segments in use (a Profile is large to copy)
     append_mirrored(found.best, prefix, 1.0);
     append_mirrored(found.best, member, d);
@@ -788,9 +802,11 @@ void record_candidate(const Profile& prefix, const Profile& member, double d, Ca
 // is valid; it is validated where it was built (mirroring negates, which is exact).
 void add_candidate(const Profile& prefix, const Profile& member, double d, const Target& target,
                    const DofLimits& limits, Candidates& found) {
-  if (!valid_profile(member, {d * target.position, d * target.velocity, target.check_position}, mirrored(limits, d)))
+  double excess = 0.0;
+  if (!valid_profile(member, {d * target.position, d * target.velocity, target.check_position}, mirrored(limits, d),
+                     nullptr, &excess))
     return;
-  record_candidate(prefix, member, d, found);
+  record_candidate(prefix, member, d, excess, found);
 }
 
 // Builds the member at x, adds it as a candidate when valid; true when added.
@@ -1331,10 +1347,11 @@ void add_final_velocity_change(const Profile& prefix, const State& s, double pf,
   m.push(change.t1, change.j1);
   m.push(change.t2, 0.0);
   m.push(change.t3, change.j3);
-  if (!valid_profile(m, {pf, vf, false}, l)) return;
+  double excess = 0.0;
+  if (!valid_profile(m, {pf, vf, false}, l, nullptr, &excess)) return;
   // Validated as integrated; kept ending exactly at the target velocity.
   if (m.count > 0) m.snap_end({m.end().position, vf, 0.0});
-  record_candidate(prefix, m, 1.0, found);
+  record_candidate(prefix, m, 1.0, excess, found);
 }
 
 // Sorted distinct durations of the candidates (near-equal ones merged).

@@ -380,6 +380,37 @@ TEST(OtgProperty, SoakProblemsWithIntervalsBelowThePositionResolutionPass) {
   EXPECT_EQ(scenarios::check_trajectory(in, t), "");
 }
 
+// Found by the soak (seeds 92 and 88; both failed before the fixes):
+// - seed 92 problem 36671: a DOF reversing from +vmax to -vmax (20.16 m/s) that must also move
+//   7.8e-5 m back. Two members are equally fast to 1e-13: the velocity change with a cruise of
+//   4e-6 s on -vmax, and one whose last arc dips 8e-12 m/s past -vmax (within the tolerance) with
+//   three segments as well. The dip was kept; from its states, on the limit, no member dips past it
+//   again, and the recalculation 6.4 s in took 19.4 s instead of 2.2 s. Of equally fast candidates
+//   with as many segments, the one within the limits themselves is kept now.
+// - seed 88 problem 151145: phase synchronization over 4,240 s; from a state fed back 136 s in,
+//   one DOF's acceleration was 3 ulps off the line, whose creep over the 4,104 s left (1.8e-10 m)
+//   the line refused, and time synchronization was 0.01 s faster than the line taken before. The
+//   creep is allowed what the segments themselves resolve (eps·a·T²/2).
+TEST(OtgProperty, SoakProblemsOnTheLimitsAndFedBackOnALinePass) {
+  expect_soak_problems_pass({{92, 36671}, {88, 151145}});
+  // The reversal directly: it stays within -vmax (but for rounding), and a recalculation from its
+  // state 6.4 s in takes the time left.
+  const Solved r = solve_line(
+      R"({"dofs":1,"current_position":[5.2352952810435225],"current_velocity":[20.163524462557167],"current_acceleration":[0],"target_position":[5.2352175618882395],"target_velocity":[-20.163524462557167],"max_velocity":[20.163524462557167],"max_acceleration":[26.870266513985005],"max_jerk":[2.1837012351739049]})");
+  ASSERT_TRUE(r.ok);
+  // The velocity's extremes are at the segments' ends (where the acceleration is zero or changes).
+  const double vmax = 20.163524462557167;
+  const otg::Profile& profile = r.trajectory.profiles[0];
+  for (std::size_t k = 0; k < profile.count; ++k) EXPECT_GE(profile.ends[k].velocity, -vmax - 1e-13 * vmax) << k;
+  const double t = 6.3991333548748965;
+  otg::Input mid = r.input;
+  r.trajectory.at_time(t, mid.current_position.data(), mid.current_velocity.data(), mid.current_acceleration.data());
+  otg::Trajectory rest(1);
+  std::string reason;
+  ASSERT_FALSE(otg::is_error(otg::calculate(mid, rest, &reason))) << reason;
+  EXPECT_NEAR(rest.duration, r.trajectory.duration - t, 1e-9 * r.trajectory.duration);
+}
+
 // A DOF cruising exactly on its velocity limit towards its target (found by the soak, seed 12, with
 // a first version of the finer fit next to the NONE range's end): a wiggle below the limit, within
 // the limit's 1e-9 tolerance, is faster by 2.3e-12 s than the cruise. It is no faster in substance
