@@ -339,10 +339,7 @@ struct Target {
 // True when `p` (already in original coordinates) stays within the limits from its first segment on
 // and ends at the target. Segment durations must be finite and non-negative.
 // With `on_target` given, the end position is not a condition of the result but reported there.
-// With `excess` given, it receives how far (m/s, >= 0) the velocity goes beyond the limits
-// themselves, within their tolerance (not counting a start outside them on its way back).
-bool valid_profile(const Profile& p, const Target& target, const DofLimits& l, bool* on_target = nullptr,
-                   double* excess = nullptr) {
+bool valid_profile(const Profile& p, const Target& target, const DofLimits& l, bool* on_target = nullptr) {
   const double vtol_hi = limit_tolerance(l.vmax), vtol_lo = limit_tolerance(l.vmin);
   const double atol_hi = limit_tolerance(l.amax), atol_lo = limit_tolerance(l.amin);
   // A profile that starts after a brake may begin slightly outside the velocity limits, heading
@@ -356,11 +353,9 @@ bool valid_profile(const Profile& p, const Target& target, const DofLimits& l, b
   double elapsed = 0.0;  // s, to the end of the segment checked
   bool returning = s.velocity > l.vmax + vtol_hi || s.velocity < l.vmin - vtol_lo;
   double worst = s.velocity;
-  double beyond = 0.0;
   auto velocity_ok = [&](double v) {
     if (v <= l.vmax + vtol_hi && v >= l.vmin - vtol_lo) {
       returning = false;
-      beyond = std::max(beyond, std::max(v - l.vmax, l.vmin - v));
       return true;
     }
     if (!returning) return false;
@@ -429,8 +424,30 @@ bool valid_profile(const Profile& p, const Target& target, const DofLimits& l, b
       return false;
     }
   }
-  if (excess) *excess = beyond;
   return true;
+}
+
+// How far (m/s, >= 0) segments [first, p.count) of a valid profile take the velocity beyond the
+// limits themselves and their rounding, within their tolerance (points beyond it, a start outside
+// the limits on its way back, do not count): at the segments' ends and their interior extrema, as
+// valid_profile checks. An end on a limit that is off by an ulp is not beyond it.
+double velocity_excess(const Profile& p, std::size_t first, const DofLimits& l) {
+  const double vtol_hi = limit_tolerance(l.vmax), vtol_lo = limit_tolerance(l.vmin);
+  const double hi = l.vmax + 4.0 * kEps * std::abs(l.vmax), lo = l.vmin - 4.0 * kEps * std::abs(l.vmin);
+  double beyond = 0.0;
+  auto consider = [&](double v) {
+    if (v <= l.vmax + vtol_hi && v >= l.vmin - vtol_lo) beyond = std::max(beyond, std::max(v - hi, lo - v));
+  };
+  for (std::size_t k = first; k < p.count; ++k) {
+    const State& s = k ? p.ends[k - 1] : p.start;
+    const Segment& seg = p.segments[k];
+    if (seg.jerk != 0.0) {
+      const double tz = -s.acceleration / seg.jerk;
+      if (tz > 0.0 && tz < seg.duration) consider(integrate(s, seg.jerk, tz).velocity);
+    }
+    consider(p.ends[k].velocity);
+  }
+  return beyond;
 }
 
 // A velocity difference from a state fed back from a longer motion to a target it is meant to reach
@@ -630,8 +647,8 @@ bool braked_only_exactly(const State& start, const DofLimits& l) {
 struct Candidates {
   static constexpr int kMax = 48;
   explicit Candidates(Profile& out) : best(out) {}
-  Profile& best;             // the caller's output (a Profile is large to clear and to copy)
-  double best_excess = 0.0;  // its velocity beyond the limits, within their tolerance (m/s)
+  Profile& best;                // the caller's output (a Profile is large to clear and to copy)
+  std::size_t best_prefix = 0;  // segments of `best` before its member (the brake)
   std::array<double, kMax> durations;
   int count = 0;
   Profile scratch;  // the member being built (reused: a Profile is large to clear)
@@ -646,12 +663,16 @@ struct Candidates {
 // -vmax whose last arc dips 8e-12 m/s past -vmax (within the tolerance) is as fast as the velocity
 // change with a cruise of 4e-6 s on -vmax, but from its states, on the limit, no member dips past
 // it again, and a recalculation took 19 s instead of 2 s; the cruise is reproduced.
-bool replaces_best(const Candidates& found, double duration, std::size_t segments, double excess) {
+// `member_excess` gives the member's velocity_excess, computed only for such a tie.
+template <class Excess>
+bool replaces_best(const Candidates& found, double duration, std::size_t segments, const DofLimits& l,
+                   Excess&& member_excess) {
   if (found.count == 0) return true;
   const double best = found.best.duration(), tie = std::max(1e-12 * std::max(1.0, best), 1e-9 * best);
   if (duration < best - tie) return true;
   if (!(duration <= best + tie)) return false;
-  return segments < found.best.count || (segments == found.best.count && excess < found.best_excess);
+  if (segments != found.best.count) return segments < found.best.count;
+  return member_excess() < velocity_excess(found.best, found.best_prefix, l);
 }
 
 // ---- Step 1 families (up direction, mirrored coordinates) ----
@@ -786,11 +807,12 @@ bool family_vel(const Step1Context& c, Profile& out) {
 // Records a validated member (built in coordinates mirrored by d, after `prefix`) as a candidate: the
 // profile in original coordinates (the brake prefix, then the member) is assembled only when it is the
 // fastest so far.
-void record_candidate(const Profile& prefix, const Profile& member, double d, double excess, Candidates& found) {
+void record_candidate(const Profile& prefix, const Profile& member, double d, const DofLimits& l, Candidates& found) {
   double duration = prefix.duration();  // summed in the order Profile::duration() sums
   for (std::size_t k = 0; k < member.count; ++k) duration += member.segments[k].duration;
-  if (replaces_best(found, duration, prefix.count + member.count, excess)) {
-    found.best_excess = excess;
+  if (replaces_best(found, duration, prefix.count + member.count, l,
+                    [&] { return velocity_excess(member, 0, mirrored(l, d)); })) {
+    found.best_prefix = prefix.count;
     found.best.reset(prefix.start);  // copying only the segments in use (a Profile is large to copy)
     append_mirrored(found.best, prefix, 1.0);
     append_mirrored(found.best, member, d);
@@ -802,11 +824,9 @@ void record_candidate(const Profile& prefix, const Profile& member, double d, do
 // is valid; it is validated where it was built (mirroring negates, which is exact).
 void add_candidate(const Profile& prefix, const Profile& member, double d, const Target& target,
                    const DofLimits& limits, Candidates& found) {
-  double excess = 0.0;
-  if (!valid_profile(member, {d * target.position, d * target.velocity, target.check_position}, mirrored(limits, d),
-                     nullptr, &excess))
+  if (!valid_profile(member, {d * target.position, d * target.velocity, target.check_position}, mirrored(limits, d)))
     return;
-  record_candidate(prefix, member, d, excess, found);
+  record_candidate(prefix, member, d, limits, found);
 }
 
 // Builds the member at x, adds it as a candidate when valid; true when added.
@@ -1347,11 +1367,10 @@ void add_final_velocity_change(const Profile& prefix, const State& s, double pf,
   m.push(change.t1, change.j1);
   m.push(change.t2, 0.0);
   m.push(change.t3, change.j3);
-  double excess = 0.0;
-  if (!valid_profile(m, {pf, vf, false}, l, nullptr, &excess)) return;
+  if (!valid_profile(m, {pf, vf, false}, l)) return;
   // Validated as integrated; kept ending exactly at the target velocity.
   if (m.count > 0) m.snap_end({m.end().position, vf, 0.0});
-  record_candidate(prefix, m, 1.0, excess, found);
+  record_candidate(prefix, m, 1.0, l, found);
 }
 
 // Sorted distinct durations of the candidates (near-equal ones merged).
