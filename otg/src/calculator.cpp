@@ -279,7 +279,7 @@ Result calculate(const Input& in, Trajectory& traj, std::string* reason) {
   // An interval that begins at the DOF's own minimum comes from the rule that an even number of
   // Step 1 solutions means an isolated fastest one; it can also mean a solution Step 1 missed near
   // the minimum (e.g. a state on the last arc of a profile, whose minimum is known only to the
-  // square root of its rounding). And an interval narrower than the rounding of the positions
+  // square root of its rounding). And an interval narrower than what the rounding of the positions
   // resolves (see unresolved) may be a touching double root split in two. There a direct Step 2
   // attempt decides: a valid profile of the duration proves the duration is not blocked.
   //
