@@ -310,7 +310,10 @@ Result calculate(const Input& in, Trajectory& traj, std::string* reason) {
         if (b.blocks(t_sync) && t_sync > b.intervals[k].begin && t_sync < b.intervals[k].end) {
           const bool from_minimum =
               std::abs(b.intervals[k].begin - traj.min_durations[i]) <= 1e-12 * std::max(1.0, t_sync);
-          if ((from_minimum || unresolved(i, b.intervals[k])) && reachable(i, t_sync)) {
+          // Just past its begin (a duration known only to the square root of rounding next to a
+          // double root, see unresolved): the DOF may reach t_sync on the member that begins it.
+          const bool next_to_begin = t_sync - b.intervals[k].begin <= 8.0 * std::sqrt(kEps) * t_sync;
+          if ((from_minimum || next_to_begin || unresolved(i, b.intervals[k])) && reachable(i, t_sync)) {
             b.intervals[k].begin = t_sync;  // reported as known: blocked, if at all, only after t_sync
             continue;
           }

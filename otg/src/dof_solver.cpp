@@ -1100,6 +1100,11 @@ void step1_polynomial(const Profile& prefix, const State& s, double pf, double v
   for (double d : {+1.0, -1.0}) {
     const Step1Context c{mirrored(s, d), d * pf, d * vf, mirrored(l, d)};
     const double J = c.l.jerk, a0 = c.s.acceleration, v0 = c.s.velocity, vfm = c.vf;
+    struct Branch {
+      double u, sign;
+    };
+    Branch other_branch[kMaxGradedRoots];
+    int other_branches = 0;
     const double amax = c.l.amax, amin = c.l.amin;
     // Positions relative to the start, for the conditioning of the coefficients.
     const double dp = c.pf - c.s.position;
@@ -1168,6 +1173,7 @@ void step1_polynomial(const Profile& prefix, const State& s, double pf, double v
       const double u_lo = std::max(u_lowest, -std::sqrt(std::max(0.0, a1_most * a1_most + C)) * (1.0 + 1e-9) - 1e-300);
       double roots[kMaxGradedRoots];
       bool continue_none = u_lo <= u_hi;
+      other_branches = 0;
       const int n = continue_none ? graded_polynomial_roots(raw, 4, u_lo, u_hi, roots) : 0;
       // Near the target at rest relative to vf, the other branch is the formal path that undoes its
       // first arc (t1 < 0): it ends on target for every u and the product carries no information.
@@ -1186,7 +1192,21 @@ void step1_polynomial(const Profile& prefix, const State& s, double pf, double v
           auto family = [&](double u, Profile* out) { return family_none_u(c, u, sign, out); };
           const Polished in_u =
               polish_root([&](double x) { return family(x, nullptr); }, u0, u_lowest, 0.0, end_rounding(c));
-          if (std::isnan(in_u.f)) continue;
+          if (std::isnan(in_u.f)) {
+            // No member on this branch (a first arc of negative duration). Next to the target the
+            // formal branch's residual (the displacement, 8.7e-6 m) can be smaller than the member's
+            // at the fitted root (1e-4 m: the root of a product resolved to 1e-8 of its largest
+            // values), so the other branch may hold the member: seed 113 problem 105446, a reversal
+            // from -vmax to +vmax and back in 277 s, which then bounded no blocked interval, and
+            // Step 2 found no profile inside it. Tried once the families are done, for durations
+            // not found otherwise.
+            // Only where the other branch's residual is that small: else the root is the formal
+            // branch's own and the other has none there.
+            const double f_other = std::abs(e.A - sign * s0 * e.B);
+            if (s0 != 0.0 && f_other <= 1e-6 * std::sqrt(largest_term) && other_branches < kMaxGradedRoots)
+              other_branch[other_branches++] = {u0, -sign};
+            continue;
+          }
           const double u = in_u.x, f_u = std::abs(in_u.f);
           // Next to a1 = 0 the residual is not smooth in u: unless u resolved the end to rounding,
           // polish in t1 as well and keep the more accurate member first.
@@ -1211,6 +1231,7 @@ void step1_polynomial(const Profile& prefix, const State& s, double pf, double v
             if (std::isnan(t)) polish_in_t1();
             if (std::isfinite(t)) add_member(c, d, prefix, in_t1, t, target, l, found);
           }
+          break;  // the branch had a member to polish
         }
       }
     }
@@ -1292,6 +1313,26 @@ void step1_polynomial(const Profile& prefix, const State& s, double pf, double v
     Profile& m = found.scratch;
     m.reset(c.s);
     if (family_vel(c, m)) add_candidate(prefix, m, d, target, l, found);
+    for (int k = 0; k < other_branches; ++k) {
+      const double sign = other_branch[k].sign;
+      auto family = [&](double u, Profile* out) { return family_none_u(c, u, sign, out); };
+      const Polished in_u =
+          polish_root([&](double x) { return family(x, nullptr); }, other_branch[k].u, u_lowest, 0.0, end_rounding(c));
+      if (std::isnan(in_u.f)) continue;
+      m.reset(c.s);
+      if (std::isnan(family(in_u.x, &m))) continue;
+      const double duration = prefix.duration() + m.duration();
+      bool known = false;
+      for (int i = 0; i < found.count && !known; ++i)
+        known = std::abs(found.durations[i] - duration) <= 1e-9 * std::max(1.0, duration);
+      // And only a member whose motion is far above the rounding of the positions: for a motion of
+      // 1e-14 m the branches' residuals are rounding, and the extra solution split a blocked
+      // interval off durations a phase-synchronized line reached (seed 6 problem 171675).
+      double extent = 0.0;
+      for (std::size_t i = 0; i < m.count; ++i) extent = std::max(extent, std::abs(m.ends[i].position - c.s.position));
+      const bool resolved = extent >= 1e6 * kEps * (std::abs(c.pf) + std::abs(c.s.position));
+      if (!known && resolved) add_candidate(prefix, m, d, target, l, found);
+    }
   }
 }
 

@@ -411,6 +411,39 @@ TEST(OtgProperty, SoakProblemsOnTheLimitsAndFedBackOnALinePass) {
   EXPECT_NEAR(rest.duration, r.trajectory.duration - t, 1e-9 * r.trajectory.duration);
 }
 
+// Found by the soak (seed 113 problem 105446, 6 DOFs; failed before the fix): DOF 1 cruises at
+// -vmax (29.9 m/s) 8.7e-6 m before its target, to be passed at -vmax. Besides the cruise of 2.9e-7 s
+// its only member of the families is a reversal to +vmax and back (277 s, jerk 0.0125), so the
+// durations between are blocked. Step 1 missed that member: at the fitted root the formal branch's
+// residual (the displacement) was smaller than the member's, the formal branch was polished, had no
+// member, and the interval was not reported; Step 2 then found no profile of the 56.3 s the other
+// DOFs needed and calculate failed. The other branch is now tried where the first has no member.
+TEST(OtgProperty, SoakProblemWithAReversalBehindATinyCruisePasses) {
+  expect_soak_problems_pass({{113, 105446}});
+  const Solved r = solve_line(
+      R"({"dofs":1,"current_position":[4.2276357575880716],"current_velocity":[-29.934904306762473],"current_acceleration":[0],"target_position":[4.2276270369930256],"target_velocity":[-29.934904306762473],"max_velocity":[29.934904306762473],"max_acceleration":[13.725926579349748],"max_jerk":[0.012481212397659612],"minimum_duration":56.268731931538383})");
+  ASSERT_TRUE(r.ok);
+  ASSERT_EQ(r.trajectory.blocked_intervals[0].count, 1u);
+  const otg::Interval blocked = r.trajectory.blocked_intervals[0].intervals[0];
+  EXPECT_LT(blocked.begin, 56.268731931538383);
+  // The reversal: 4·sqrt(2·vmax/J) (two velocity changes of 2·vmax at full jerk, no plateau).
+  const double reversal = 4.0 * std::sqrt(2.0 * 29.934904306762473 / 0.012481212397659612);
+  EXPECT_NEAR(blocked.end, reversal, 1e-6 * reversal);
+  EXPECT_NEAR(r.trajectory.duration, blocked.end, 1e-9 * reversal);
+  EXPECT_EQ(scenarios::check_trajectory(r.input, r.trajectory), "");
+}
+
+// Found by the soak (seed 145 problem 105776, phase synchronization of 4 DOFs; failed before the
+// fix): from a state fed back 1.79 s into the line, 0.087 s before its end, DOF 0 has two Step 1
+// solutions 8e-7 of the duration apart (a near double root, whose durations are known only to about
+// the square root of rounding) and a blocked interval from the second to 0.95 s. The duration the
+// line needs, set by DOF 1, lay 1.4e-8 of itself past that begin: time synchronization took 0.95 s
+// while the line took 0.087 s. A synchronization time just past an interval's begin is now tried by
+// Step 2 first.
+TEST(OtgProperty, SoakProblemJustPastABlockedIntervalsBeginPasses) {
+  expect_soak_problems_pass({{145, 105776}});
+}
+
 // A DOF cruising exactly on its velocity limit towards its target (found by the soak, seed 12, with
 // a first version of the finer fit next to the NONE range's end): a wiggle below the limit, within
 // the limit's 1e-9 tolerance, is faster by 2.3e-12 s than the cruise. It is no faster in substance
