@@ -289,9 +289,7 @@ Result calculate(const Input& in, Trajectory& traj, std::string* reason) {
   // its duration, inside which a valid profile exists).
   auto unresolved = [&](std::size_t i, const Interval& iv) {
     const Profile& p = traj.profiles[i];  // the time-optimal profile (Step 2 has not run yet)
-    double extent = std::abs(in.target_position[i] - p.start.position);
-    for (std::size_t k = 0; k < p.count; ++k)
-      extent = std::max(extent, std::abs(p.ends[k].position - p.start.position));
+    const double extent = std::max(std::abs(in.target_position[i] - p.start.position), detail::motion_extent(p));
     const double magnitude = std::max(std::abs(p.start.position), std::abs(in.target_position[i]));
     const double resolution = 8.0 * std::sqrt(kEps * (magnitude + extent) / std::max(extent, 1e-300));
     return iv.end - iv.begin <= resolution * iv.end;

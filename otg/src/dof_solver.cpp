@@ -336,6 +336,16 @@ struct Target {
   bool check_position;
 };
 
+// The velocity where a segment from `s` passes zero acceleration strictly inside it (its velocity
+// extremum), into `v`; false when it has none there.
+bool interior_velocity_extremum(const State& s, const Segment& seg, double& v) {
+  if (seg.jerk == 0.0) return false;
+  const double tz = -s.acceleration / seg.jerk;
+  if (!(tz > 0.0 && tz < seg.duration)) return false;
+  v = integrate(s, seg.jerk, tz).velocity;
+  return true;
+}
+
 // True when `p` (already in original coordinates) stays within the limits from its first segment on
 // and ends at the target. Segment durations must be finite and non-negative.
 // With `on_target` given, the end position is not a condition of the result but reported there.
@@ -371,10 +381,8 @@ bool valid_profile(const Profile& p, const Target& target, const DofLimits& l, b
     if (!(seg.duration >= 0.0) || !std::isfinite(seg.duration)) return false;
     if (std::abs(seg.jerk) > jerk_most) return false;
     // Velocity extremum inside the segment, where the acceleration crosses zero.
-    if (seg.jerk != 0.0) {
-      const double tz = -s.acceleration / seg.jerk;
-      if (tz > 0.0 && tz < seg.duration && !velocity_ok(integrate(s, seg.jerk, tz).velocity)) return false;
-    }
+    double v_extremum;
+    if (interior_velocity_extremum(s, seg, v_extremum) && !velocity_ok(v_extremum)) return false;
     // Stored end states may only correct rounding of the integrated ones, relative to the scale the
     // motion has had so far (rounding accumulates along the profile).
     const State e = integrate(s, seg.jerk, seg.duration);
@@ -439,12 +447,8 @@ double velocity_excess(const Profile& p, std::size_t first, const DofLimits& l) 
     if (v <= l.vmax + vtol_hi && v >= l.vmin - vtol_lo) beyond = std::max(beyond, std::max(v - hi, lo - v));
   };
   for (std::size_t k = first; k < p.count; ++k) {
-    const State& s = k ? p.ends[k - 1] : p.start;
-    const Segment& seg = p.segments[k];
-    if (seg.jerk != 0.0) {
-      const double tz = -s.acceleration / seg.jerk;
-      if (tz > 0.0 && tz < seg.duration) consider(integrate(s, seg.jerk, tz).velocity);
-    }
+    double v_extremum;
+    if (interior_velocity_extremum(k ? p.ends[k - 1] : p.start, p.segments[k], v_extremum)) consider(v_extremum);
     consider(p.ends[k].velocity);
   }
   return beyond;
@@ -1199,9 +1203,8 @@ void step1_polynomial(const Profile& prefix, const State& s, double pf, double v
             // values), so the other branch may hold the member: seed 113 problem 105446, a reversal
             // from -vmax to +vmax and back in 277 s, which then bounded no blocked interval, and
             // Step 2 found no profile inside it. Tried once the families are done, for durations
-            // not found otherwise.
-            // Only where the other branch's residual is that small: else the root is the formal
-            // branch's own and the other has none there.
+            // not found otherwise, and only where the other branch's residual is that small (else
+            // the root is the formal branch's own and the other has none there).
             const double f_other = std::abs(e.A - sign * s0 * e.B);
             if (s0 != 0.0 && f_other <= 1e-6 * std::sqrt(largest_term) && other_branches < kMaxGradedRoots)
               other_branch[other_branches++] = {u0, -sign};
@@ -1328,9 +1331,7 @@ void step1_polynomial(const Profile& prefix, const State& s, double pf, double v
       // And only a member whose motion is far above the rounding of the positions: for a motion of
       // 1e-14 m the branches' residuals are rounding, and the extra solution split a blocked
       // interval off durations a phase-synchronized line reached (seed 6 problem 171675).
-      double extent = 0.0;
-      for (std::size_t i = 0; i < m.count; ++i) extent = std::max(extent, std::abs(m.ends[i].position - c.s.position));
-      const bool resolved = extent >= 1e6 * kEps * (std::abs(c.pf) + std::abs(c.s.position));
+      const bool resolved = motion_extent(m) >= 1e6 * kEps * (std::abs(c.pf) + std::abs(c.s.position));
       if (!known && resolved) add_candidate(prefix, m, d, target, l, found);
     }
   }

@@ -20,6 +20,13 @@ inline double target_accuracy(double target, double magnitude, double span) {
   return 1e-8 * std::max(1.0, std::abs(target)) + 8.0 * kEps * (span + magnitude);
 }
 
+/// How far (m or rad) a profile's segment ends lie from its start position: the extent of its motion.
+inline double motion_extent(const Profile& p) {
+  double extent = 0.0;
+  for (std::size_t k = 0; k < p.count; ++k) extent = std::max(extent, std::abs(p.ends[k].position - p.start.position));
+  return extent;
+}
+
 /// Kinematic limits of one DOF: vmin < 0 < vmax, amin < 0 < amax, jerk > 0.
 struct DofLimits {
   double vmax, vmin, amax, amin, jerk;

@@ -16,6 +16,7 @@
 namespace {
 
 using namespace reflexplan;
+using reflexplan::testing::family_of;
 using reflexplan::testing::problem_count;
 using reflexplan::testing::run_problems;
 using scenarios::Family;
@@ -28,10 +29,6 @@ std::string fmt(const char* f, double a, double b = 0, double c = 0, double d = 
 
 bool close(double x, double y, double rel) {
   return std::abs(x - y) <= rel * std::max(1.0, std::abs(y));
-}
-
-Family family_of(std::uint64_t i) {
-  return i % 3 == 0 ? Family::ruckig : i % 3 == 1 ? Family::book : Family::edge;
 }
 
 // A cycle time giving at most `cycles` cycles for the motion (1 ms for short motions).

@@ -16,6 +16,7 @@
 #include "reflexplan/otg/profile.hpp"
 #include "reflexplan/scenarios/otg_random.hpp"
 #include "support/seed.hpp"
+#include "test_support.hpp"
 
 namespace {
 
@@ -169,7 +170,7 @@ TEST(OtgClosedForms, AgreeWithTheSafeguardedSearch) {
   int compared = 0, blocked_seen = 0, differing = 0;
   for (int i = 0; i < 6000; ++i) {
     reflexplan::scenarios::Random r(reflexplan::scenarios::problem_seed(seed, static_cast<std::uint64_t>(i)));
-    const Family family = i % 3 == 0 ? Family::ruckig : i % 3 == 1 ? Family::book : Family::edge;
+    const Family family = reflexplan::testing::family_of(static_cast<std::uint64_t>(i));
     reflexplan::scenarios::RandomOptions options;
     options.p_out_of_limits = 0.2;  // Variant B starts too
     const Input in = reflexplan::scenarios::random_problem(family, r, options);

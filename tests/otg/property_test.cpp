@@ -25,6 +25,7 @@
 namespace {
 
 using namespace reflexplan;
+using reflexplan::testing::family_of;
 using reflexplan::testing::problem_count;
 using reflexplan::testing::run_problems;
 using scenarios::Family;
@@ -94,7 +95,7 @@ TEST(OtgProperty, FamiliesPlain) {
   run_problems(
       "plain", 4, problem_count(12000),
       [](std::uint64_t i, scenarios::Random& r) {
-        const Family f = i % 3 == 0 ? Family::ruckig : i % 3 == 1 ? Family::book : Family::edge;
+        const Family f = family_of(i);
         return family_check(f, {}, {}, r);
       },
       0.0);
@@ -109,7 +110,7 @@ TEST(OtgProperty, RecalculationReproducesTrajectory) {
   run_problems(
       "strict-consistency", 5, problem_count(4000),
       [&](std::uint64_t i, scenarios::Random& r) {
-        const Family f = i % 3 == 0 ? Family::ruckig : i % 3 == 1 ? Family::book : Family::edge;
+        const Family f = family_of(i);
         return family_check(f, scenarios::RandomOptions::all(), po, r);
       },
       0.0);
@@ -254,8 +255,7 @@ TEST(OtgProperty, CruiseOnTheLimitIsPreferredToAnEquallyFastDip) {
 // The soak's problem `index` of `seed`: its families in turn (ruckig, book, edge), all options.
 otg::Input soak_problem(std::uint64_t seed, std::uint64_t index, scenarios::Random& r) {
   r = scenarios::Random(scenarios::problem_seed(seed, index));
-  const Family family = index % 3 == 0 ? Family::ruckig : index % 3 == 1 ? Family::book : Family::edge;
-  return scenarios::random_problem(family, r, scenarios::RandomOptions::all());
+  return scenarios::random_problem(family_of(index), r, scenarios::RandomOptions::all());
 }
 
 void expect_soak_problems_pass(std::initializer_list<std::pair<std::uint64_t, std::uint64_t>> problems) {
@@ -666,7 +666,7 @@ TEST(OtgProperty, PhaseSynchronizationIsStraight) {
     options.p_phase = 1.0;
     options.p_collinear = 1.0;
     options.p_velocity_interface = 0.2;
-    const Family f = i % 3 == 0 ? Family::ruckig : i % 3 == 1 ? Family::book : Family::edge;
+    const Family f = family_of(i);
     const otg::Input in = scenarios::random_problem(f, r, options);
     if (!scenarios::inputs_collinear(in, nullptr, 1e-13)) return {};
     otg::Trajectory t(in.dofs());

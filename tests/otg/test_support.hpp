@@ -20,6 +20,13 @@
 
 namespace reflexplan::testing {
 
+/// The family of problem `index` in the soak and the mixed suites: the families in turn.
+inline scenarios::Family family_of(std::uint64_t index) {
+  return index % 3 == 0   ? scenarios::Family::ruckig
+         : index % 3 == 1 ? scenarios::Family::book
+                          : scenarios::Family::edge;
+}
+
 inline std::uint64_t test_seed() {
   return test::test_seed(20240611);
 }
