@@ -517,7 +517,7 @@ VelocityChange velocity_change(double v, double a, double vt, const DofLimits& l
 
 State apply(const State& s, const VelocityChange& c) {
   State r = integrate(s, c.j1, c.t1);
-  r = integrate(r, 0.0, c.t2);
+  if (c.t2 > 0.0) r = integrate(r, 0.0, c.t2);  // most changes have no plateau
   return integrate(r, c.j3, c.t3);
 }
 
@@ -718,7 +718,8 @@ struct Step1Context {
 // its end position residual, and its segments into `out` when given.
 double arcs_member(const Step1Context& c, double t1, bool hold, double t2, double td, double tu, Profile* out) {
   const double J = c.l.jerk;
-  const State e = integrate(integrate(integrate(integrate(c.s, J, t1), 0.0, t2), -J, td), J, tu);
+  const State s1 = integrate(c.s, J, t1);
+  const State e = integrate(integrate(hold ? integrate(s1, 0.0, t2) : s1, -J, td), J, tu);
   if (out) {
     out->push(t1, J);
     if (hold) out->push(t2, 0.0);
@@ -1122,42 +1123,19 @@ void step1_polynomial(const Profile& prefix, const State& s, double pf, double v
         std::max(amin, -std::sqrt(std::max(0.0, 2.0 * J * (c.l.vmax - vfm))) * (1.0 + 1e-9) - 1e-300);
     {
       // NONE in the tail's bottom acceleration u ∈ [u_lowest, 0]: +J to the peak a1 = ±s, s² = u² - C,
-      // -J to u, +J to zero. The end position is A + s·B (A cubic, B quadratic in u, leading terms
-      // -u³/J² and u²/J²), so A² - s²·B² has degree 4: its u⁶ and u⁵ terms cancel.
-      const double C = J * (v0 - vfm) - 0.5 * a0 * a0;
-      auto end_position = [&](double u) {
-        const double q = u * u - C;
-        auto num = [&](double A, double B) { return SqrtNumber{A, B, q}; };
-        const RingState<SqrtNumber> r0{num(0.0, 0.0), num(v0, 0.0), num(a0, 0.0)};
-        const RingState<SqrtNumber> e =
-            integrate_ring(integrate_ring(integrate_ring(r0, J, num(-a0 / J, 1.0 / J)), -J, num(-u / J, 1.0 / J)), J,
-                           num(-u / J, 0.0));
-        return SqrtNumber{e.position.A - dp, e.position.B, q};
-      };
+      // -J to u, +J to zero; its end position A + s·B in closed form (NoneEndPosition).
+      const NoneEndPosition none_end(v0, a0, vfm, dp, J);
+      const double C = none_end.C;
       double largest_product = 0.0, largest_term = 0.0;
-      // One branch's end position, formally (durations of either sign), for a real peak a1.
-      const double iJ = 1.0 / J, half_iJ = 0.5 * iJ;
-      auto branch = [&, iJ, half_iJ](double u, double a1) {
-        const double t1 = (a1 - a0) * iJ, td = (a1 - u) * iJ, tu = -u * iJ;
-        const double v1 = v0 + (a1 * a1 - a0 * a0) * half_iJ;
-        const double v2 = v1 + (a1 * a1 - u * u) * half_iJ;
-        const double p1 = t1 * (v0 + t1 * (0.5 * a0 + t1 * J * (1.0 / 6.0)));
-        const double p2 = td * (v1 + td * (0.5 * a1 - td * J * (1.0 / 6.0)));
-        const double p3 = tu * (v2 + tu * (0.5 * u + tu * J * (1.0 / 6.0)));
-        return p1 + p2 + p3 - dp;
-      };
       auto raw = [&](double u) {
-        // Both branches' residuals multiplied: better conditioned than A² - q·B² where they are
-        // large (long formal motions far from the solutions). Where s is imaginary the product is
-        // A² + |q|·B², from the ring.
-        const double q = u * u - C;
+        // Both branches' residuals multiplied where s is real, A² + |q|·B² where it is imaginary.
+        const NoneEndPosition::Parts e = none_end.at(u);
         double product, term;
-        if (q >= 0.0) {
-          const double s_ = std::sqrt(q), f_plus = branch(u, s_), f_minus = branch(u, -s_);
+        if (e.q >= 0.0) {
+          const double sB = std::sqrt(e.q) * e.B, f_plus = e.A + sB, f_minus = e.A - sB;
           product = f_plus * f_minus;
           term = 0.5 * (f_plus * f_plus + f_minus * f_minus);
         } else {
-          const SqrtNumber e = end_position(u);
           term = product = e.A * e.A - e.q * e.B * e.B;
         }
         largest_product = std::max(largest_product, std::abs(product));
@@ -1187,7 +1165,7 @@ void step1_polynomial(const Profile& prefix, const State& s, double pf, double v
       }
       for (int r = 0; r < n && continue_none; ++r) {
         const double u0 = roots[r];
-        const SqrtNumber e = end_position(u0);
+        const NoneEndPosition::Parts e = none_end.at(u0);
         const double s0 = std::sqrt(std::max(0.0, e.q));
         for (double sign : {1.0, -1.0}) {
           // Only the branch on which A + s·B vanishes (both when s is about zero).

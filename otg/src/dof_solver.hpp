@@ -27,6 +27,33 @@ inline double motion_extent(const Profile& p) {
   return extent;
 }
 
+/// Family NONE's end position in closed form (seed ch. 4: no acceleration plateau, no cruise), in
+/// the tail's bottom acceleration u: from (0, v0, a0), +J to the peak a1, -J to u, +J to zero,
+/// ending at velocity vf. Ending at vf fixes a1² = q = u² - C; eliminating the arcs' durations
+/// t1 = (a1 - a0)/J, td = (a1 - u)/J, tu = -u/J from the end position leaves, relative to the
+/// displacement dp, A(u) + a1·B(u): both peak branches (a1 = ±sqrt(q)) in one pair of values, and
+/// (A + s·B)(A - s·B) = A² - q·B², a quartic in u (its u⁶ and u⁵ terms cancel).
+struct NoneEndPosition {
+  /// The residual's parts at one u (m, s and m/s² as their products give m).
+  struct Parts {
+    double A, B, q;
+  };
+  NoneEndPosition(double v0, double a0, double vf, double dp, double J)
+      : C(J * (v0 - vf) - 0.5 * a0 * a0),
+        iJ(1.0 / J),
+        iJ2(iJ * iJ),
+        K(dp + a0 * v0 * iJ - a0 * a0 * a0 * iJ2 * (1.0 / 3.0)),
+        Bc((v0 + vf) * iJ - 0.5 * a0 * a0 * iJ2),
+        two_vf_iJ(2.0 * vf * iJ) {}
+  /// A = -(K + 2·vf·u/J + u³/J²), B = Bc + u²/J², q = u² - C.
+  Parts at(double u) const {
+    const double u2 = u * u;
+    return {-(K + u * (two_vf_iJ + u2 * iJ2)), Bc + u2 * iJ2, u2 - C};
+  }
+  double C;                          ///< J·(v0 - vf) - a0²/2 (m²/s⁴): the peak is imaginary for u² < C
+  double iJ, iJ2, K, Bc, two_vf_iJ;  // 1/J, 1/J², and the terms of A and B
+};
+
 /// Kinematic limits of one DOF: vmin < 0 < vmax, amin < 0 < amax, jerk > 0.
 struct DofLimits {
   double vmax, vmin, amax, amin, jerk;

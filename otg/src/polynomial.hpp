@@ -58,42 +58,6 @@ struct Poly {
   }
 };
 
-/// Numbers A + s·B with s = sqrt(q) kept symbolic (s² = q): the family without acceleration
-/// plateaus, written in its tail's bottom acceleration, has its peak acceleration ±s. Integrating
-/// in this ring gives both branches' end positions A ± s·B at once, and A² - q·B² (zero on
-/// either branch) is a polynomial in the parameter, also where s is imaginary.
-struct SqrtNumber {
-  double A = 0.0, B = 0.0, q = 0.0;
-};
-inline SqrtNumber operator+(SqrtNumber a, const SqrtNumber& b) {
-  a.A += b.A;
-  a.B += b.B;
-  return a;
-}
-inline SqrtNumber operator*(double k, SqrtNumber a) {
-  a.A *= k;
-  a.B *= k;
-  return a;
-}
-inline SqrtNumber operator*(const SqrtNumber& a, const SqrtNumber& b) {
-  return {a.A * b.A + a.q * a.B * b.B, a.A * b.B + a.B * b.A, a.q};
-}
-
-/// A state whose position, velocity and acceleration are ring elements.
-template <class R>
-struct RingState {
-  R position, velocity, acceleration;
-};
-
-/// Constant jerk j for the duration t (a ring element): the state at its end.
-template <class R>
-RingState<R> integrate_ring(const RingState<R>& s, double j, const R& t) {
-  const R t2 = t * t;
-  const R t3 = t2 * t;
-  return {s.position + s.velocity * t + 0.5 * (s.acceleration * t2) + (j / 6.0) * t3,
-          s.velocity + s.acceleration * t + (0.5 * j) * t2, s.acceleration + j * t};
-}
-
 namespace poly_detail {
 
 constexpr int kMaxNodes = Poly::kMaxDegree + 1;

@@ -140,24 +140,32 @@ TEST(OtgPolynomial, BernsteinExclusionKeepsItsMargin) {
   EXPECT_GT(apart, 2000);  // the exclusion does apply
 }
 
-TEST(OtgPolynomial, SqrtRingGivesBothBranches) {
+// Family NONE's closed-form end position against its three arcs integrated, on both peak branches
+// (formal durations of either sign included: the quartic is zero on either branch).
+TEST(OtgPolynomial, NoneEndPositionGivesBothBranches) {
   REFLEXPLAN_SEEDED(11);
   std::mt19937_64 g(seed);
   std::uniform_real_distribution<double> U(-1.0, 1.0);
+  int real_peaks = 0;
   for (int trial = 0; trial < 2000; ++trial) {
-    const double q = 2.0 * std::abs(U(g)), s = std::sqrt(q);
-    const State start{U(g), U(g), U(g)};
-    const double j1 = 3.0 * U(g), j2 = 3.0 * U(g);
-    const SqrtNumber t1{U(g), U(g), q}, t2{U(g), U(g), q};
-    const RingState<SqrtNumber> r0{{start.position, 0.0, q}, {start.velocity, 0.0, q}, {start.acceleration, 0.0, q}};
-    const RingState<SqrtNumber> e = integrate_ring(integrate_ring(r0, j1, t1), j2, t2);
+    const double v0 = 3.0 * U(g), a0 = 2.0 * U(g), vf = 3.0 * U(g), dp = 5.0 * U(g), J = 0.5 + 4.0 * std::abs(U(g));
+    const double u = -3.0 * std::abs(U(g));
+    const NoneEndPosition none(v0, a0, vf, dp, J);
+    const NoneEndPosition::Parts e = none.at(u);
+    ASSERT_DOUBLE_EQ(e.q, u * u - (J * (v0 - vf) - 0.5 * a0 * a0)) << "trial " << trial;
+    if (e.q < 0.0) continue;
+    ++real_peaks;
     for (double sign : {1.0, -1.0}) {
-      const State x = integrate(integrate(start, j1, t1.A + sign * s * t1.B), j2, t2.A + sign * s * t2.B);
-      EXPECT_NEAR(e.position.A + sign * s * e.position.B, x.position, 1e-12) << "trial " << trial;
-      EXPECT_NEAR(e.velocity.A + sign * s * e.velocity.B, x.velocity, 1e-12) << "trial " << trial;
-      EXPECT_NEAR(e.acceleration.A + sign * s * e.acceleration.B, x.acceleration, 1e-12) << "trial " << trial;
+      const double a1 = sign * std::sqrt(e.q);
+      const State x =
+          integrate(integrate(integrate(State{0.0, v0, a0}, J, (a1 - a0) / J), -J, (a1 - u) / J), J, -u / J);
+      const double scale = 1.0 + std::abs(dp) + std::abs(e.A) + std::abs(a1 * e.B);
+      EXPECT_NEAR(x.velocity, vf, 1e-12 * (1.0 + std::abs(v0) + e.q / J)) << "trial " << trial;
+      EXPECT_NEAR(x.acceleration, 0.0, 1e-12) << "trial " << trial;
+      EXPECT_NEAR(e.A + a1 * e.B, x.position - dp, 1e-12 * scale) << "trial " << trial << " branch " << sign;
     }
   }
+  EXPECT_GT(real_peaks, 1000);
 }
 
 // The closed forms against the safeguarded search alone (an independent method) on fresh draws of
