@@ -297,6 +297,82 @@ TEST(OtgClosedForms, RemaindersOfShortMotionsAreFound) {
   }
 }
 
+// Step 1's direction bound (direction_excluded) never excludes the end of a member. Members of the
+// families whose first arc is +J (in the direction's coordinates) are built here directly from
+// their arcs over a grid of first-arc peaks, plateaus and cruises, ending at (vf, 0): +J to a1 (held
+// at amax or not), -J to zero acceleration at the velocity peak, a cruise there when it is
+// positive, then the time-optimal descent to vf (-J, a plateau at amin when needed, +J); and the
+// members without a real peak (a0 < a1 < 0); all within the velocity limits, from states whose
+// acceleration can return to zero within them (what Step 1 sees after a brake). Their end
+// positions must not be excluded; the bound must still exclude some targets (it is not vacuous).
+TEST(OtgClosedForms, DirectionBoundNeverExcludesAMember) {
+  REFLEXPLAN_SEEDED(13);
+  std::mt19937_64 g(seed);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  auto limit = [&] { return std::pow(10.0, -2.0 + 4.0 * U(g)); };
+  long members = 0, excluded_targets = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    const DofLimits l{limit(), -limit(), limit(), -limit(), limit()};
+    auto within = [&](double lo, double hi) {
+      const double r = U(g);
+      return r < 0.15 ? lo : r < 0.3 ? hi : r < 0.4 ? 0.0 : lo + (hi - lo) * U(g);
+    };
+    const State s{4.0 * (2.0 * U(g) - 1.0), within(l.vmin, l.vmax), within(l.amin, l.amax)};
+    const double vf = within(l.vmin, l.vmax);
+    // A state Step 1 sees (after a brake): the acceleration can return to zero within the limits.
+    const double v_natural = s.velocity + s.acceleration * std::abs(s.acceleration) / (2.0 * l.jerk);
+    if (v_natural > l.vmax || v_natural < l.vmin) continue;
+    for (double d : {+1.0, -1.0}) {
+      if (!(d * vf >= 0.0)) continue;
+      const double J = l.jerk, amax = d > 0 ? l.amax : -l.amin, amin = d > 0 ? l.amin : -l.amax;
+      const State sm{d * s.position, d * s.velocity, d * s.acceleration};
+      const double vfm = d * vf;
+      auto check = [&](const State& end, const char* what) {
+        ++members;
+        ASSERT_NEAR(end.acceleration, 0.0, 1e-9 * (1.0 + amax - amin)) << what << " trial " << trial;
+        ASSERT_NEAR(end.velocity, vfm, 1e-9 * (1.0 + std::abs(vfm) + std::abs(sm.velocity))) << what;
+        EXPECT_FALSE(direction_excluded(s, d * end.position, vf, l, d))
+            << what << " trial " << trial << " d " << d << " end " << end.position;
+        if (direction_excluded(s, d * (end.position - 1.0 - std::abs(end.position)), vf, l, d)) ++excluded_targets;
+      };
+      // The time-optimal descent from (v, 0) down to vfm.
+      auto descend = [&](State x) {
+        const double drop = x.velocity - vfm;
+        if (J * drop <= amin * amin) {
+          const double u = -std::sqrt(J * drop);
+          return integrate(integrate(x, -J, -u / J), J, -u / J);
+        }
+        x = integrate(x, -J, -amin / J);
+        x = integrate(x, 0.0, (drop - amin * amin / J) / -amin);
+        return integrate(x, J, -amin / J);
+      };
+      for (int i = 0; i <= 40; ++i) {
+        const double a1 = sm.acceleration + (amax - sm.acceleration) * i / 40.0;
+        const State head = integrate(sm, J, (a1 - sm.acceleration) / J);
+        if (a1 < 0.0) {
+          // No real peak: -J to u, +J to zero; u from the end velocity.
+          const double u2 = a1 * a1 - 0.5 * sm.acceleration * sm.acceleration - J * (vfm - sm.velocity);
+          if (u2 < a1 * a1 || -std::sqrt(u2) < amin) continue;
+          const double u = -std::sqrt(u2);
+          check(integrate(integrate(head, -J, (a1 - u) / J), J, -u / J), "no peak");
+          continue;
+        }
+        for (int k = 0; k <= (i == 40 ? 6 : 0); ++k) {  // plateaus at amax
+          const double t2 = k == 0 ? 0.0 : std::pow(10.0, -3.0 + k) / amax;
+          const State peak = integrate(integrate(head, 0.0, t2), -J, a1 / J);
+          const double vmax = d > 0 ? l.vmax : -l.vmin;
+          if (peak.velocity < vfm || peak.velocity > vmax * (1.0 + 1e-9)) continue;  // valid members only
+          check(descend(peak), "peak");
+          if (peak.velocity > 0.0)
+            for (double t4 : {1e-6, 1e-2, 1.0}) check(descend(integrate(peak, 0.0, t4)), "cruise");
+        }
+      }
+    }
+  }
+  EXPECT_GT(members, 20000);
+  EXPECT_GT(excluded_targets, members / 4);  // the bound does exclude far targets behind
+}
+
 // A state cruising below its velocity limit (a synchronized DOF, seed 69 problem 79164 of the soak):
 // the time-optimal profile's first arc lasts 9e-8 s, so its peak a1 = 7e-7 sits next to the NONE
 // family's branch point (a1 = 0), where the residual's slope in u is infinite. Polished in u to
