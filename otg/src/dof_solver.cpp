@@ -1099,40 +1099,70 @@ void solve_polynomial(const Step1Context& c, double d, const Profile& prefix, Ra
   add_boundary_members(c, d, prefix, family, lo, hi, target, limits, found, ends);
 }
 
-}  // namespace
-
 // A direction whose families cannot reach the target. Every member of the "up" families (first arc
 // +J; past its last velocity peak, the time-optimal descent to its end velocity) keeps its velocity
 // at or above that of the time-optimal velocity change from the start to its end velocity, extended
 // there: until the member's peak its acceleration is at or above the change's, and two time-optimal
 // descents keep their order. For a member ending at vf >= 0 (in the direction's coordinates) after
 // T >= T_change, that puts its end at or beyond the change's end p_change: a target behind it has
-// no member in that direction. The margin covers what validation lets a member get away with:
-// its end velocity as integrated is vf only to the rounding allowed (dv, 1e-11 of the velocities
-// per segment), and the time that buys (dv over an acceleration limit, or 2·sqrt(2·dv/J) where
-// the change's duration hangs on a square root) moves its end back at up to the largest velocity
-// (seed 12: 3.3e-11 m/s on a plateau at 2e-5 m/s² is 1.6 µs, 3.6e-5 m at 22 m/s); a velocity up to
-// dv below the change's, for as long as the member runs without its cruise at vmax; limits
-// exceeded by their tolerance; and the rounding of the positions. About a third of the directions
-// of the issue's `ruckig` family are excluded so.
+// no member in that direction (for vf < 0, see below). The margin covers what validation lets a
+// member get away with: its end velocity as integrated is vf only to the rounding allowed (dv,
+// 1e-11 of the velocities per segment), and the time that buys (dv over an acceleration limit, or
+// 2·sqrt(2·dv/J) where the change's duration hangs on a square root) moves its end back at up to
+// the largest velocity (seed 12: 3.3e-11 m/s on a plateau at 2e-5 m/s² is 1.6 µs, 3.6e-5 m at
+// 22 m/s); a velocity up to dv below the change's, for as long as the member runs without its
+// cruise at vmax; limits exceeded by their tolerance; and the rounding of the positions. About a
+// third of the directions of the issue's `ruckig` family are excluded so.
+//
+// The bound for both directions: the velocity change is computed once, in original coordinates (in a
+// direction's coordinates it is the mirror image, bit for bit).
+class DirectionBound {
+ public:
+  DirectionBound(const State& s, double pf, double vf, const DofLimits& l)
+      : s_(s), pf_(pf), vf_(vf), l_(l), change_(velocity_change(s.velocity, s.acceleration, vf, l)) {
+    p_change_ = apply(s, change_).position;
+  }
+
+  bool excludes(double d) const {
+    if (!(d * pf_ < d * p_change_)) return false;  // not behind at all (at most one direction is)
+    const DofLimits m = mirrored(l_, d);
+    const double vf = d * vf_, v0 = d * s_.velocity, a0 = d * s_.acceleration;
+    // With vf < 0 a member may end behind p_change by what it loses running backward at up to |vf|.
+    // From a state that moves forward until its acceleration is back at zero (v and v_natural >=
+    // 0), it runs backward only on its last descent, from where it crosses zero velocity: for no
+    // longer than |vf| over the plateau at amin and three arcs between the accelerations involved.
+    double backward = 0.0;
+    if (vf < 0.0) {
+      const double v_natural = v0 + a0 * std::abs(a0) / (2.0 * m.jerk);
+      if (!(v0 >= 0.0 && v_natural >= 0.0)) return false;
+      const double t_backward = -vf / -m.amin + 3.0 * (std::abs(a0) - m.amin) / m.jerk;
+      backward = -vf * t_backward;
+    }
+    const double T = change_.duration();
+    const double v_range = std::abs(v0) + std::abs(vf) + m.vmax - m.vmin;
+    const double dv = 1e-9 * (1.0 + v_range);
+    const double a_least = std::min(m.amax, -m.amin);
+    const double time_gained = dv / a_least + 2.0 * std::sqrt(2.0 * dv / m.jerk) +
+                               T * std::max(limit_tolerance(m.amax), limit_tolerance(m.amin)) / a_least;
+    const double t_without_cruise = 3.0 * (m.amax - m.amin) / m.jerk + (v_range + 1.0) * 2.0 / a_least;
+    const double rounding = 1e-6 * (1.0 + std::abs(pf_) + std::abs(s_.position) + (std::abs(v0) + std::abs(vf)) * T +
+                                    (std::abs(a0) + m.amax - m.amin) * T * T);
+    const double margin = v_range * time_gained + dv * t_without_cruise + rounding + backward;
+    return d * pf_ < d * p_change_ - margin;
+  }
+
+ private:
+  State s_;
+  double pf_, vf_;
+  DofLimits l_;
+  VelocityChange change_;
+  double p_change_ = 0.0;
+};
+
+}  // namespace
+
 bool direction_excluded(const State& s, double pf, double vf, const DofLimits& l, double d) {
-  if (!(d * vf >= 0.0)) return false;
-  const DofLimits m = mirrored(l, d);
-  const State sm = mirrored(s, d);
-  const VelocityChange change = velocity_change(sm.velocity, sm.acceleration, d * vf, m);
-  const double T = change.duration();
-  const double p_change = apply(sm, change).position;
-  const double v_range = std::abs(s.velocity) + std::abs(vf) + m.vmax - m.vmin;
-  const double dv = 1e-9 * (1.0 + v_range);
-  const double a_least = std::min(m.amax, -m.amin);
-  const double time_gained = dv / a_least + 2.0 * std::sqrt(2.0 * dv / m.jerk) +
-                             T * std::max(limit_tolerance(m.amax), limit_tolerance(m.amin)) / a_least;
-  const double t_without_cruise = 3.0 * (m.amax - m.amin) / m.jerk + (v_range + 1.0) * 2.0 / a_least;
-  const double rounding =
-      1e-6 * (1.0 + std::abs(pf) + std::abs(s.position) + (std::abs(s.velocity) + std::abs(vf)) * T +
-              (std::abs(s.acceleration) + m.amax - m.amin) * T * T);
-  const double margin = v_range * time_gained + dv * t_without_cruise + rounding;
-  return d * pf < p_change - margin;
+  return DirectionBound(s, pf, vf, l).excludes(d);
 }
 
 namespace {
@@ -1140,8 +1170,9 @@ namespace {
 void step1_polynomial(const Profile& prefix, const State& s, double pf, double vf, const DofLimits& l,
                       Candidates& found) {
   const Target target{pf, vf, true};
+  const DirectionBound bound(s, pf, vf, l);
   for (double d : {+1.0, -1.0}) {
-    if (direction_excluded(s, pf, vf, l, d)) continue;
+    if (bound.excludes(d)) continue;
     const Step1Context c{mirrored(s, d), d * pf, d * vf, mirrored(l, d)};
     const double J = c.l.jerk, a0 = c.s.acceleration, v0 = c.s.velocity, vfm = c.vf;
     struct Branch {

@@ -61,8 +61,9 @@ struct DofLimits {
 
 /// Step 1's bound on a direction: true when provably no member of the families whose first arc has
 /// the sign of `d` (+1 or -1) ends at (pf, vf, 0) from `start` (acceleration within the limits), so
-/// that Step 1 skips that direction. Only for d·vf >= 0: the members' end is then at or beyond the
-/// time-optimal velocity change's end, less a margin for what validation tolerates.
+/// that Step 1 skips that direction: the members' end is at or beyond the time-optimal velocity
+/// change's end, less what they can run backward when d·vf < 0 and a margin for what validation
+/// tolerates.
 bool direction_excluded(const State& start, double pf, double vf, const DofLimits& limits, double d);
 
 /// Step 1, position interface: the time-optimal profile from `start` to (pf, vf, 0), including a

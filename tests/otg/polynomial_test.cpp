@@ -323,7 +323,6 @@ TEST(OtgClosedForms, DirectionBoundNeverExcludesAMember) {
     const double v_natural = s.velocity + s.acceleration * std::abs(s.acceleration) / (2.0 * l.jerk);
     if (v_natural > l.vmax || v_natural < l.vmin) continue;
     for (double d : {+1.0, -1.0}) {
-      if (!(d * vf >= 0.0)) continue;
       const double J = l.jerk, amax = d > 0 ? l.amax : -l.amin, amin = d > 0 ? l.amin : -l.amax;
       const State sm{d * s.position, d * s.velocity, d * s.acceleration};
       const double vfm = d * vf;
