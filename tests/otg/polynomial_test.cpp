@@ -1,5 +1,7 @@
 // The closed-form Step 1's polynomial tools (otg/src/polynomial.hpp): real roots on an interval,
-// including double roots; fitting at Chebyshev nodes; the root exclusion; the ring with sqrt(q).
+// including double roots; fitting at Chebyshev nodes; the root exclusion. And its closed forms
+// (otg/src/dof_solver.hpp): family NONE's end position, the direction bound, Step 1 against the
+// safeguarded search.
 #include "polynomial.hpp"
 
 #include "dof_solver.hpp"
