@@ -1118,9 +1118,10 @@ void solve_polynomial(const Step1Context& c, double d, const Profile& prefix, Ra
 // direction's coordinates it is the mirror image, bit for bit).
 class DirectionBound {
  public:
-  DirectionBound(const State& s, double pf, double vf, const DofLimits& l)
-      : s_(s), pf_(pf), vf_(vf), l_(l), change_(velocity_change(s.velocity, s.acceleration, vf, l)) {
-    p_change_ = apply(s, change_).position;
+  DirectionBound(const State& s, double pf, double vf, const DofLimits& l) : s_(s), pf_(pf), vf_(vf), l_(l) {
+    const VelocityChange change = velocity_change(s.velocity, s.acceleration, vf, l);
+    T_ = change.duration();
+    p_change_ = apply(s, change).position;
   }
 
   bool excludes(double d) const {
@@ -1138,7 +1139,7 @@ class DirectionBound {
       const double t_backward = -vf / -m.amin + 3.0 * (std::abs(a0) - m.amin) / m.jerk;
       backward = -vf * t_backward;
     }
-    const double T = change_.duration();
+    const double T = T_;
     const double v_range = std::abs(v0) + std::abs(vf) + m.vmax - m.vmin;
     const double dv = 1e-9 * (1.0 + v_range);
     const double a_least = std::min(m.amax, -m.amin);
@@ -1155,8 +1156,7 @@ class DirectionBound {
   State s_;
   double pf_, vf_;
   DofLimits l_;
-  VelocityChange change_;
-  double p_change_ = 0.0;
+  double T_, p_change_;  // the velocity change's duration (s) and end position (m)
 };
 
 }  // namespace

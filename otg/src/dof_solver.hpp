@@ -40,18 +40,17 @@ struct NoneEndPosition {
   };
   NoneEndPosition(double v0, double a0, double vf, double dp, double J)
       : C(J * (v0 - vf) - 0.5 * a0 * a0),
-        iJ(1.0 / J),
-        iJ2(iJ * iJ),
-        K(dp + a0 * v0 * iJ - a0 * a0 * a0 * iJ2 * (1.0 / 3.0)),
-        Bc((v0 + vf) * iJ - 0.5 * a0 * a0 * iJ2),
-        two_vf_iJ(2.0 * vf * iJ) {}
+        iJ2((1.0 / J) * (1.0 / J)),
+        K(dp + a0 * v0 * (1.0 / J) - a0 * a0 * a0 * iJ2 * (1.0 / 3.0)),
+        Bc((v0 + vf) * (1.0 / J) - 0.5 * a0 * a0 * iJ2),
+        two_vf_iJ(2.0 * vf * (1.0 / J)) {}
   /// A = -(K + 2·vf·u/J + u³/J²), B = Bc + u²/J², q = u² - C.
   Parts at(double u) const {
     const double u2 = u * u;
     return {-(K + u * (two_vf_iJ + u2 * iJ2)), Bc + u2 * iJ2, u2 - C};
   }
-  double C;                          ///< J·(v0 - vf) - a0²/2 (m²/s⁴): the peak is imaginary for u² < C
-  double iJ, iJ2, K, Bc, two_vf_iJ;  // 1/J, 1/J², and the terms of A and B
+  double C;                      ///< J·(v0 - vf) - a0²/2 (m²/s⁴): the peak is imaginary for u² < C
+  double iJ2, K, Bc, two_vf_iJ;  // 1/J², and the terms of A and B
 };
 
 /// Kinematic limits of one DOF: vmin < 0 < vmax, amin < 0 < amax, jerk > 0.
