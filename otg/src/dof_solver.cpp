@@ -476,21 +476,24 @@ struct VelocityChange {
   double duration() const { return t1 + t2 + t3; }
 };
 
-VelocityChange velocity_change(double v, double a, double vt, const DofLimits& l, bool past_rounding = false) {
-  const double J = l.jerk;
+// At vt = v_natural (the velocity when a is brought to zero at once) a change's durations depend on
+// the square root of the difference: a difference at the level of rounding is snapped to the single
+// arc that brings a to zero. Rounding of the state's own scale, or with `past_rounding` of its past's.
+[[gnu::always_inline]] inline bool snaps_to_single_arc(double v, double a, double vt, const DofLimits& l,
+                                                       bool past_rounding) {
   // a²/J once: halving it is exact, so v_natural is bit for bit v + a|a|/(2J).
-  const double a2_J = a * a / J;
-  const double v_natural = v + (a < 0.0 ? -0.5 : 0.5) * a2_J;  // velocity when a is brought to 0 at once
+  const double a2_J = a * a / l.jerk;
+  const double difference = vt - (v + (a < 0.0 ? -0.5 : 0.5) * a2_J);
+  return past_rounding ? within_past_rounding(difference, v, vt, a, l)
+                       : std::abs(difference) <= 1e-14 * (std::abs(v) + std::abs(vt) + a2_J);
+}
+
+// The change when it is not snapped.
+[[gnu::always_inline]] inline VelocityChange velocity_change_unsnapped(double v, double a, double vt,
+                                                                       const DofLimits& l) {
+  const double J = l.jerk;
+  const double v_natural = v + (a < 0.0 ? -0.5 : 0.5) * (a * a / J);
   VelocityChange c{};
-  // At vt = v_natural the durations depend on the square root of the difference: snap a difference
-  // at the level of rounding to the single arc that brings a to zero (of the state's own scale, or
-  // with `past_rounding` of its past's).
-  const double difference = vt - v_natural;
-  if (past_rounding ? within_past_rounding(difference, v, vt, a, l)
-                    : std::abs(difference) <= 1e-14 * (std::abs(v) + std::abs(vt) + a2_J)) {
-    c = {0.0, 0.0, std::abs(a) / J, a > 0 ? J : -J, 0.0, a > 0 ? -J : J};
-    return c;
-  }
   if (vt >= v_natural) {
     double peak = std::sqrt(std::max(0.0, J * (vt - v) + a * a / 2.0));
     if (peak > l.amax) {
@@ -515,11 +518,41 @@ VelocityChange velocity_change(double v, double a, double vt, const DofLimits& l
   return c;
 }
 
+VelocityChange velocity_change(double v, double a, double vt, const DofLimits& l, bool past_rounding = false) {
+  if (snaps_to_single_arc(v, a, vt, l, past_rounding)) {
+    const double J = l.jerk;
+    return {0.0, 0.0, std::abs(a) / J, a > 0 ? J : -J, 0.0, a > 0 ? -J : J};
+  }
+  return velocity_change_unsnapped(v, a, vt, l);
+}
+
 State apply(const State& s, const VelocityChange& c) {
   State r = integrate(s, c.j1, c.t1);
   if (c.t2 > 0.0) r = integrate(r, 0.0, c.t2);  // most changes have no plateau
   return integrate(r, c.j3, c.t3);
 }
+
+// The time-optimal velocity change from a start to the target velocity, and where it ends, under
+// both snapping rules: Step 1's direction bound takes the plain one, the remainder candidate the one
+// snapped by the past's rounding. They differ only where exactly one rule snaps; else it is computed
+// once.
+struct ChangeToTarget {
+  VelocityChange plain, past;
+  State plain_end, past_end;
+  ChangeToTarget(const State& s, double vf, const DofLimits& l) {
+    const bool snap_plain = snaps_to_single_arc(s.velocity, s.acceleration, vf, l, false);
+    const bool snap_past = snaps_to_single_arc(s.velocity, s.acceleration, vf, l, true);
+    plain = velocity_change(s.velocity, s.acceleration, vf, l, false);
+    plain_end = apply(s, plain);
+    if (snap_plain == snap_past) {
+      past = plain;
+      past_end = plain_end;
+    } else {
+      past = velocity_change(s.velocity, s.acceleration, vf, l, true);
+      past_end = apply(s, past);
+    }
+  }
+};
 
 // Appends a velocity change that is meant to end at (vt, 0): that end state is kept exactly.
 void push(Profile& p, const VelocityChange& c, double vt) {
@@ -648,6 +681,13 @@ bool braked_only_exactly(const State& start, const DofLimits& l) {
 // Candidate bookkeeping.
 
 // The valid Step 1 solutions: the fastest profile, and every duration (for the blocked intervals).
+// The brake (Variant B) segments that every Step 1 candidate begins with. They lead the output
+// profile; each candidate's member is appended after them.
+struct Prefix {
+  std::size_t count;  // segments
+  double duration;    // s, summed in the order Profile::duration() sums
+};
+
 struct Candidates {
   static constexpr int kMax = 48;
   explicit Candidates(Profile& out) : best(out) {}
@@ -812,14 +852,13 @@ bool family_vel(const Step1Context& c, Profile& out) {
 // Records a validated member (built in coordinates mirrored by d, after `prefix`) as a candidate: the
 // profile in original coordinates (the brake prefix, then the member) is assembled only when it is the
 // fastest so far.
-void record_candidate(const Profile& prefix, const Profile& member, double d, const DofLimits& l, Candidates& found) {
-  double duration = prefix.duration();  // summed in the order Profile::duration() sums
+void record_candidate(const Prefix& prefix, const Profile& member, double d, const DofLimits& l, Candidates& found) {
+  double duration = prefix.duration;  // then summed on in the order Profile::duration() sums
   for (std::size_t k = 0; k < member.count; ++k) duration += member.segments[k].duration;
   if (replaces_best(found, duration, prefix.count + member.count, l,
                     [&] { return velocity_excess(member, 0, mirrored(l, d)); })) {
     found.best_prefix = prefix.count;
-    found.best.reset(prefix.start);  // copying only the segments in use (a Profile is large to copy)
-    append_mirrored(found.best, prefix, 1.0);
+    found.best.count = prefix.count;  // the brake stays; only the segments in use are copied
     append_mirrored(found.best, member, d);
   }
   if (found.count < Candidates::kMax) found.durations[found.count++] = duration;
@@ -827,8 +866,8 @@ void record_candidate(const Profile& prefix, const Profile& member, double d, co
 
 // Turns a family member built in mirrored coordinates into a candidate when the part after the brake
 // is valid; it is validated where it was built (mirroring negates, which is exact).
-void add_candidate(const Profile& prefix, const Profile& member, double d, const Target& target,
-                   const DofLimits& limits, Candidates& found) {
+void add_candidate(const Prefix& prefix, const Profile& member, double d, const Target& target, const DofLimits& limits,
+                   Candidates& found) {
   if (!valid_profile(member, {d * target.position, d * target.velocity, target.check_position}, mirrored(limits, d)))
     return;
   record_candidate(prefix, member, d, limits, found);
@@ -836,7 +875,7 @@ void add_candidate(const Profile& prefix, const Profile& member, double d, const
 
 // Builds the member at x, adds it as a candidate when valid; true when added.
 template <class Family>
-bool add_member(const Step1Context& c, double d, const Profile& prefix, Family&& family, double x, const Target& target,
+bool add_member(const Step1Context& c, double d, const Prefix& prefix, Family&& family, double x, const Target& target,
                 const DofLimits& limits, Candidates& found) {
   Profile& m = found.scratch;
   m.reset(c.s);
@@ -882,7 +921,7 @@ double family_acc0_u(const Step1Context& c, double u, Profile* out) {
 // Secant iterations on g(u) from the tail's u of a member found in the family's own parameter;
 // true when the polished member was valid and added.
 template <class G, class Build>
-bool polish_tail(const Step1Context& c, double u0, G&& g, Build&& build, double d, const Profile& prefix,
+bool polish_tail(const Step1Context& c, double u0, G&& g, Build&& build, double d, const Prefix& prefix,
                  const Target& target, const DofLimits& limits, Candidates& found) {
   double u1 = u0 * (1.0 - 1e-7) - 1e-12 * std::abs(c.l.amin);
   double f0 = g(u0), f1 = g(u1);
@@ -902,7 +941,7 @@ double tail_u(const Step1Context& c, double v, double a) {
 }
 
 template <class Family>
-void solve_family(const Step1Context& c, double d, const Profile& prefix, Family family, const Domain& domain,
+void solve_family(const Step1Context& c, double d, const Prefix& prefix, Family family, const Domain& domain,
                   const Target& target, const DofLimits& limits, Candidates& found) {
   auto residual = [&](double x) { return family(c, x, nullptr); };
   double roots[kMaxRoots];
@@ -1014,7 +1053,7 @@ Polished polish_root(G&& g, double x0, double lo, double hi, double exact) {
 // With `ends` (the fitted end-position residuals at lo and hi and their rounding), the ends that are
 // clearly off the target are not built.
 template <class Family>
-void add_boundary_members(const Step1Context& c, double d, const Profile& prefix, Family&& family, double lo, double hi,
+void add_boundary_members(const Step1Context& c, double d, const Prefix& prefix, Family&& family, double lo, double hi,
                           const Target& target, const DofLimits& limits, Candidates& found,
                           const double* ends = nullptr) {
   const double near = 1e-7 * (1.0 + std::abs(c.pf) + std::abs(c.s.position));
@@ -1088,7 +1127,7 @@ int graded_polynomial_roots(Raw&& raw, int degree, double lo, double hi, double*
 
 // Solves one family: polynomial roots of `raw`, polished on `family`, validated and added.
 template <class Raw, class Family>
-void solve_polynomial(const Step1Context& c, double d, const Profile& prefix, Raw&& raw, int degree, double lo,
+void solve_polynomial(const Step1Context& c, double d, const Prefix& prefix, Raw&& raw, int degree, double lo,
                       double hi, Family&& family, const Target& target, const DofLimits& limits, Candidates& found) {
   double roots[Poly::kMaxDegree];
   double ends[3];
@@ -1118,11 +1157,8 @@ void solve_polynomial(const Step1Context& c, double d, const Profile& prefix, Ra
 // direction's coordinates it is the mirror image, bit for bit).
 class DirectionBound {
  public:
-  DirectionBound(const State& s, double pf, double vf, const DofLimits& l) : s_(s), pf_(pf), vf_(vf), l_(l) {
-    const VelocityChange change = velocity_change(s.velocity, s.acceleration, vf, l);
-    T_ = change.duration();
-    p_change_ = apply(s, change).position;
-  }
+  DirectionBound(const State& s, double pf, double vf, const DofLimits& l, const ChangeToTarget& change)
+      : s_(s), pf_(pf), vf_(vf), l_(l), T_(change.plain.duration()), p_change_(change.plain_end.position) {}
 
   bool excludes(double d) const {
     if (!(d * pf_ < d * p_change_)) return false;  // not behind at all (at most one direction is)
@@ -1162,15 +1198,15 @@ class DirectionBound {
 }  // namespace
 
 bool direction_excluded(const State& s, double pf, double vf, const DofLimits& l, double d) {
-  return DirectionBound(s, pf, vf, l).excludes(d);
+  return DirectionBound(s, pf, vf, l, ChangeToTarget(s, vf, l)).excludes(d);
 }
 
 namespace {
 
-void step1_polynomial(const Profile& prefix, const State& s, double pf, double vf, const DofLimits& l,
-                      Candidates& found) {
+void step1_polynomial(const Prefix& prefix, const State& s, double pf, double vf, const DofLimits& l,
+                      const ChangeToTarget& change, Candidates& found) {
   const Target target{pf, vf, true};
-  const DirectionBound bound(s, pf, vf, l);
+  const DirectionBound bound(s, pf, vf, l, change);
   for (double d : {+1.0, -1.0}) {
     if (bound.excludes(d)) continue;
     const Step1Context c{mirrored(s, d), d * pf, d * vf, mirrored(l, d)};
@@ -1372,7 +1408,7 @@ void step1_polynomial(const Profile& prefix, const State& s, double pf, double v
       if (std::isnan(in_u.f)) continue;
       m.reset(c.s);
       if (std::isnan(family(in_u.x, &m))) continue;
-      const double duration = prefix.duration() + m.duration();
+      const double duration = prefix.duration + m.duration();
       bool known = false;
       for (int i = 0; i < found.count && !known; ++i)
         known = std::abs(found.durations[i] - duration) <= 1e-9 * std::max(1.0, duration);
@@ -1385,7 +1421,7 @@ void step1_polynomial(const Profile& prefix, const State& s, double pf, double v
   }
 }
 
-void step1_candidates(const Profile& prefix, const State& s, double pf, double vf, const DofLimits& l,
+void step1_candidates(const Prefix& prefix, const State& s, double pf, double vf, const DofLimits& l,
                       Candidates& found) {
   const Target target{pf, vf, true};
   for (double d : {+1.0, -1.0}) {
@@ -1430,10 +1466,10 @@ void step1_candidates(const Profile& prefix, const State& s, double pf, double v
 // velocity change alone, so it is a candidate when it ends within the rounding a past motion
 // leaves: the velocity as the velocity interface's snap, the position to 1e-9 of the target (the
 // issue allows 1e-8) plus the rounding of the positions the change passes.
-void add_final_velocity_change(const Profile& prefix, const State& s, double pf, double vf, const DofLimits& l,
-                               Candidates& found) {
-  const VelocityChange change = velocity_change(s.velocity, s.acceleration, vf, l, true);
-  const State e = apply(s, change);
+void add_final_velocity_change(const Prefix& prefix, const State& s, double pf, double vf, const DofLimits& l,
+                               const ChangeToTarget& to_target, Candidates& found) {
+  const VelocityChange& change = to_target.past;
+  const State& e = to_target.past_end;
   const double T = change.duration();
   const double rounding =
       4.0 * kEps * (std::abs(s.position) + std::abs(s.velocity) * T + std::abs(s.acceleration) * T * T + std::abs(pf));
@@ -1798,13 +1834,15 @@ namespace {
 bool time_optimal_position(const State& start, double pf, double vf, const DofLimits& l, Profile& profile,
                            BlockedIntervals& blocked, bool closed_forms, BrakeFor brake_for = BrakeFor::velocity) {
   blocked = {};
-  Profile prefix;
-  prefix.reset(start);
-  const State s = brake(start, l, prefix, brake_for);
+  // The brake goes straight into the output (a Profile is large to clear).
+  profile.reset(start);
+  const State s = brake(start, l, profile, brake_for);
+  const Prefix prefix{profile.count, profile.duration()};
   Candidates found(profile);
-  add_final_velocity_change(prefix, s, pf, vf, l, found);
+  const ChangeToTarget change(s, vf, l);
+  add_final_velocity_change(prefix, s, pf, vf, l, change, found);
   const int before = found.count;
-  if (closed_forms) step1_polynomial(prefix, s, pf, vf, l, found);
+  if (closed_forms) step1_polynomial(prefix, s, pf, vf, l, change, found);
   // The safeguarded search (seed appendix A) when the closed forms found nothing.
   if (found.count == before) step1_candidates(prefix, s, pf, vf, l, found);
   if (found.count == 0) {

@@ -29,18 +29,33 @@ void Profile::snap_end(const State& exact) {
   if (exact.acceleration != 0.0 || last.jerk == 0.0) return;
   double a = start.acceleration;
   for (std::size_t k = 0; k + 1 < count; ++k) a = a + segments[k].jerk * segments[k].duration;
+  const double j = last.jerk;
   double best = last.duration;
-  double best_residual = std::abs(a + last.jerk * last.duration);
+  const double s0 = a + j * last.duration;
+  double best_residual = std::abs(s0);
   double up = last.duration, down = last.duration;
-  for (int i = 0; i < 8 && best_residual != 0.0; ++i) {
-    up = next_up(up);
-    down = next_down(down);
-    for (double t : {up, down}) {
-      const double r = std::abs(a + last.jerk * t);
-      if (r < best_residual) {
-        best_residual = r;
-        best = t;
+  // Rounding is monotone, so a + j·t as computed is monotone in t: once a side's residual has the
+  // sign it moves towards (j's going up, the other going down), that side only moves away from zero
+  // and can no longer improve on the best (which only a strictly smaller residual replaces).
+  bool up_open = (s0 > 0.0) != (j > 0.0), down_open = (s0 < 0.0) != (j > 0.0);
+  for (int i = 0; i < 8 && best_residual != 0.0 && (up_open || down_open); ++i) {
+    if (up_open) {
+      up = next_up(up);
+      const double s = a + j * up;
+      if (std::abs(s) < best_residual) {
+        best_residual = std::abs(s);
+        best = up;
       }
+      up_open = (s > 0.0) != (j > 0.0) && s != 0.0;
+    }
+    if (down_open && best_residual != 0.0) {
+      down = next_down(down);
+      const double s = a + j * down;
+      if (std::abs(s) < best_residual) {
+        best_residual = std::abs(s);
+        best = down;
+      }
+      down_open = (s < 0.0) != (j > 0.0) && s != 0.0;
     }
   }
   last.duration = best;
