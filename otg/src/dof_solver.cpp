@@ -1164,15 +1164,19 @@ class DirectionBound {
     if (!(d * pf_ < d * p_change_)) return false;  // not behind at all (at most one direction is)
     const DofLimits m = mirrored(l_, d);
     const double vf = d * vf_, v0 = d * s_.velocity, a0 = d * s_.acceleration;
-    // With vf < 0 a member may end behind p_change by what it loses running backward at up to |vf|.
-    // From a state that moves forward until its acceleration is back at zero (v and v_natural >=
-    // 0), it runs backward only on its last descent, from where it crosses zero velocity: for no
-    // longer than |vf| over the plateau at amin and three arcs between the accelerations involved.
+    // With vf < 0 a member may end behind p_change by what it runs backward after the change has
+    // ended: its velocity stays at or above the change's, extended at vf, so up to T_change it is
+    // ahead, and after it runs backward at no more than |vf|. That takes no longer than its three
+    // arcs, a plateau at amax rising from vf towards zero and one at amin falling from zero to vf
+    // (a cruise is at vmax > 0). From a state that moves forward until its acceleration is back at
+    // zero (v and v_natural >= 0), it runs backward only on its last descent: |vf| over the plateau
+    // at amin and three arcs between the accelerations involved.
     double backward = 0.0;
     if (vf < 0.0) {
+      double t_backward = 3.0 * (m.amax - m.amin) / m.jerk + -vf / m.amax + -vf / -m.amin;
       const double v_natural = v0 + a0 * std::abs(a0) / (2.0 * m.jerk);
-      if (!(v0 >= 0.0 && v_natural >= 0.0)) return false;
-      const double t_backward = -vf / -m.amin + 3.0 * (std::abs(a0) - m.amin) / m.jerk;
+      if (v0 >= 0.0 && v_natural >= 0.0)
+        t_backward = std::min(t_backward, -vf / -m.amin + 3.0 * (std::abs(a0) - m.amin) / m.jerk);
       backward = -vf * t_backward;
     }
     const double T = T_;
