@@ -889,7 +889,12 @@ bool add_member(const Step1Context& c, double d, const Prefix& prefix, Family&& 
 // boundary (u -> 0) the position depends on t1 like a square root, so a root in t1 resolves the
 // end position only to about sqrt(eps); in u the dependence is smooth. With C = J(v0 - vf) - a0²/2,
 // the peak is a1² = u² - C (the branch of `a1_sign`), t1 = (a1 - a0)/J, then -J to u, +J to zero.
-double family_none_u(const Step1Context& c, double u, double a1_sign, Profile* out) {
+struct NoneArcs {
+  double a1, u;       // the peak and the bottom acceleration (m/s²), merged where out of order by rounding
+  double t1, td, tu;  // the arcs' durations (s)
+};
+// The member's arcs at u, or false when one would last less than zero (no member there).
+bool none_arcs(const Step1Context& c, double u, double a1_sign, NoneArcs& arcs) {
   const double J = c.l.jerk, a0 = c.s.acceleration;
   const double C = J * (c.s.velocity - c.vf) - 0.5 * a0 * a0;
   double a1 = a1_sign * std::sqrt(std::max(0.0, u * u - C));
@@ -898,9 +903,23 @@ double family_none_u(const Step1Context& c, double u, double a1_sign, Profile* o
   const double rounding = 1e-12 * (std::abs(a0) + std::abs(a1) + std::abs(u));
   if (a1 < a0 && a1 >= a0 - rounding) a1 = a0;
   if (u > a1 && u <= a1 + rounding) u = a1;
-  const double t1 = (a1 - a0) / J, td = (a1 - u) / J, tu = -u / J;
-  if (!(t1 >= 0.0 && td >= 0.0 && tu >= 0.0)) return kNaN;
-  return arcs_member(c, t1, false, 0.0, td, tu, out);
+  arcs = {a1, u, (a1 - a0) / J, (a1 - u) / J, -u / J};
+  return arcs.t1 >= 0.0 && arcs.td >= 0.0 && arcs.tu >= 0.0;
+}
+
+double family_none_u(const Step1Context& c, double u, double a1_sign, Profile* out) {
+  NoneArcs arcs;
+  if (!none_arcs(c, u, a1_sign, arcs)) return kNaN;
+  return arcs_member(c, arcs.t1, false, 0.0, arcs.td, arcs.tu, out);
+}
+
+// family_none_u's residual from the closed form (NoneEndPosition of the same start and target):
+// what the polish iterates on, at a tenth of the cost of integrating the arcs.
+double family_none_u_closed(const Step1Context& c, const NoneEndPosition& end, double u, double a1_sign) {
+  NoneArcs arcs;
+  if (!none_arcs(c, u, a1_sign, arcs)) return kNaN;
+  const NoneEndPosition::Parts e = end.at(arcs.u);
+  return e.A + arcs.a1 * e.B;
 }
 
 // Family ACC0 parametrized by the tail's bottom acceleration u instead of the plateau t2 (the same
@@ -1282,8 +1301,9 @@ void step1_polynomial(const Prefix& prefix, const State& s, double pf, double vf
           if (s0 != 0.0 && std::abs(e.A + sign * s0 * e.B) > std::abs(e.A - sign * s0 * e.B)) continue;
           if (s0 == 0.0 && sign < 0.0) continue;
           auto family = [&](double u, Profile* out) { return family_none_u(c, u, sign, out); };
-          const Polished in_u =
-              polish_root([&](double x) { return family(x, nullptr); }, u0, u_lowest, 0.0, end_rounding(c));
+          // Polished on the closed form; the member is then built (and validated) from its arcs.
+          auto closed = [&](double u) { return family_none_u_closed(c, none_end, u, sign); };
+          const Polished in_u = polish_root(closed, u0, u_lowest, 0.0, end_rounding(c));
           if (std::isnan(in_u.f)) {
             // No member on this branch (a first arc of negative duration). Next to the target the
             // formal branch's residual (the displacement, 8.7e-6 m) can be smaller than the member's
