@@ -680,7 +680,6 @@ bool braked_only_exactly(const State& start, const DofLimits& l) {
 // ---------------------------------------------------------------------------------------------
 // Candidate bookkeeping.
 
-// The valid Step 1 solutions: the fastest profile, and every duration (for the blocked intervals).
 // The brake (Variant B) segments that every Step 1 candidate begins with. They lead the output
 // profile; each candidate's member is appended after them.
 struct Prefix {
@@ -688,6 +687,7 @@ struct Prefix {
   double duration;    // s, summed in the order Profile::duration() sums
 };
 
+// The valid Step 1 solutions: the fastest profile, and every duration (for the blocked intervals).
 struct Candidates {
   static constexpr int kMax = 48;
   explicit Candidates(Profile& out) : best(out) {}
@@ -888,7 +888,9 @@ bool add_member(const Step1Context& c, double d, const Prefix& prefix, Family&& 
 // Family NONE parametrized by the tail's bottom acceleration u instead of t1. Near the single-arc
 // boundary (u -> 0) the position depends on t1 like a square root, so a root in t1 resolves the
 // end position only to about sqrt(eps); in u the dependence is smooth. With C = J(v0 - vf) - a0²/2,
-// the peak is a1² = u² - C (the branch of `a1_sign`), t1 = (a1 - a0)/J, then -J to u, +J to zero.
+// the peak is a1² = u² - C (the branch of `a1_sign`), t1 = (a1 - a0)/J, then -J to u, +J to zero:
+// the member's arcs (NoneArcs), its residual integrated from them (family_none_u) or in closed form
+// (family_none_u_closed).
 struct NoneArcs {
   double a1, u;       // the peak and the bottom acceleration (m/s²), merged where out of order by rounding
   double t1, td, tu;  // the arcs' durations (s)
