@@ -476,23 +476,33 @@ struct VelocityChange {
   double duration() const { return t1 + t2 + t3; }
 };
 
-// At vt = v_natural (the velocity when a is brought to zero at once) a change's durations depend on
-// the square root of the difference: a difference at the level of rounding is snapped to the single
-// arc that brings a to zero. Rounding of the state's own scale, or with `past_rounding` of its past's.
+// The velocity when a is brought to zero at once, from a2_J = a²/J: halving it is exact, so this is
+// bit for bit v + a|a|/(2J).
+[[gnu::always_inline]] inline double natural_velocity(double v, double a, double a2_J) {
+  return v + (a < 0.0 ? -0.5 : 0.5) * a2_J;
+}
+
+// At vt = v_natural a change's durations depend on the square root of the difference: a difference
+// at the level of rounding is snapped to the single arc that brings a to zero. Rounding of the
+// state's own scale, or with `past_rounding` of its past's.
 [[gnu::always_inline]] inline bool snaps_to_single_arc(double v, double a, double vt, const DofLimits& l,
                                                        bool past_rounding) {
-  // a²/J once: halving it is exact, so v_natural is bit for bit v + a|a|/(2J).
   const double a2_J = a * a / l.jerk;
-  const double difference = vt - (v + (a < 0.0 ? -0.5 : 0.5) * a2_J);
+  const double difference = vt - natural_velocity(v, a, a2_J);
   return past_rounding ? within_past_rounding(difference, v, vt, a, l)
                        : std::abs(difference) <= 1e-14 * (std::abs(v) + std::abs(vt) + a2_J);
+}
+
+// The snapped change: the single arc that brings a to zero.
+VelocityChange single_arc_change(double a, double J) {
+  return {0.0, 0.0, std::abs(a) / J, a > 0 ? J : -J, 0.0, a > 0 ? -J : J};
 }
 
 // The change when it is not snapped.
 [[gnu::always_inline]] inline VelocityChange velocity_change_unsnapped(double v, double a, double vt,
                                                                        const DofLimits& l) {
   const double J = l.jerk;
-  const double v_natural = v + (a < 0.0 ? -0.5 : 0.5) * (a * a / J);
+  const double v_natural = natural_velocity(v, a, a * a / J);
   VelocityChange c{};
   if (vt >= v_natural) {
     double peak = std::sqrt(std::max(0.0, J * (vt - v) + a * a / 2.0));
@@ -519,10 +529,7 @@ struct VelocityChange {
 }
 
 VelocityChange velocity_change(double v, double a, double vt, const DofLimits& l, bool past_rounding = false) {
-  if (snaps_to_single_arc(v, a, vt, l, past_rounding)) {
-    const double J = l.jerk;
-    return {0.0, 0.0, std::abs(a) / J, a > 0 ? J : -J, 0.0, a > 0 ? -J : J};
-  }
+  if (snaps_to_single_arc(v, a, vt, l, past_rounding)) return single_arc_change(a, l.jerk);
   return velocity_change_unsnapped(v, a, vt, l);
 }
 
@@ -533,22 +540,26 @@ State apply(const State& s, const VelocityChange& c) {
 }
 
 // The time-optimal velocity change from a start to the target velocity, and where it ends, under
-// both snapping rules: Step 1's direction bound takes the plain one, the remainder candidate the one
-// snapped by the past's rounding. They differ only where exactly one rule snaps; else it is computed
-// once.
+// both snapping rules (as velocity_change gives them): Step 1's direction bound takes the plain one,
+// the remainder candidate the one snapped by the past's rounding. They differ only where exactly
+// one rule snaps; else it is computed once.
 struct ChangeToTarget {
   VelocityChange plain, past;
   State plain_end, past_end;
   ChangeToTarget(const State& s, double vf, const DofLimits& l) {
     const bool snap_plain = snaps_to_single_arc(s.velocity, s.acceleration, vf, l, false);
     const bool snap_past = snaps_to_single_arc(s.velocity, s.acceleration, vf, l, true);
-    plain = velocity_change(s.velocity, s.acceleration, vf, l, false);
+    auto change = [&](bool snapped) {
+      return snapped ? single_arc_change(s.acceleration, l.jerk)
+                     : velocity_change_unsnapped(s.velocity, s.acceleration, vf, l);
+    };
+    plain = change(snap_plain);
     plain_end = apply(s, plain);
     if (snap_plain == snap_past) {
       past = plain;
       past_end = plain_end;
     } else {
-      past = velocity_change(s.velocity, s.acceleration, vf, l, true);
+      past = change(snap_past);
       past_end = apply(s, past);
     }
   }
@@ -898,7 +909,7 @@ struct NoneArcs {
 // The member's arcs at u, or false when one would last less than zero (no member there).
 bool none_arcs(const Step1Context& c, double u, double a1_sign, NoneArcs& arcs) {
   const double J = c.l.jerk, a0 = c.s.acceleration;
-  const double C = J * (c.s.velocity - c.vf) - 0.5 * a0 * a0;
+  const double C = NoneEndPosition::peak_offset(c.s.velocity, a0, c.vf, J);
   double a1 = a1_sign * std::sqrt(std::max(0.0, u * u - C));
   // Accelerations out of order by rounding are merged (members on the family's boundaries), so
   // that the arcs still chain a0 -> a1 -> u -> 0 exactly.
@@ -1171,8 +1182,9 @@ void solve_polynomial(const Step1Context& c, double d, const Prefix& prefix, Raw
 // 2·sqrt(2·dv/J) where the change's duration hangs on a square root) moves its end back at up to
 // the largest velocity (seed 12: 3.3e-11 m/s on a plateau at 2e-5 m/s² is 1.6 µs, 3.6e-5 m at
 // 22 m/s); a velocity up to dv below the change's, for as long as the member runs without its
-// cruise at vmax; limits exceeded by their tolerance; and the rounding of the positions. About a
-// third of the directions of the issue's `ruckig` family are excluded so.
+// cruise at vmax; limits exceeded by their tolerance; and the rounding of the positions. That alone
+// excludes about a third of the directions of the issue's `ruckig` family; with the bound for
+// vf < 0 below, 43 %.
 //
 // The bound for both directions: the velocity change is computed once, in original coordinates (in a
 // direction's coordinates it is the mirror image, bit for bit).

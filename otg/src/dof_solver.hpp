@@ -38,8 +38,10 @@ struct NoneEndPosition {
   struct Parts {
     double A, B, q;
   };
+  /// C = J·(v0 - vf) - a0²/2: the peak is a1² = u² - C (also for the arcs built from u).
+  static double peak_offset(double v0, double a0, double vf, double J) { return J * (v0 - vf) - 0.5 * a0 * a0; }
   NoneEndPosition(double v0, double a0, double vf, double dp, double J)
-      : C(J * (v0 - vf) - 0.5 * a0 * a0),
+      : C(peak_offset(v0, a0, vf, J)),
         iJ2((1.0 / J) * (1.0 / J)),
         K(dp + a0 * v0 * (1.0 / J) - a0 * a0 * a0 * iJ2 * (1.0 / 3.0)),
         Bc((v0 + vf) * (1.0 / J) - 0.5 * a0 * a0 * iJ2),
