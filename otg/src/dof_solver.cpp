@@ -844,7 +844,7 @@ double family_acc0_acc1(const Step1Context& c, double t2, Profile* out) {
 
 // Family VEL (with or without acceleration plateaus): velocity change to vmax, cruise, velocity
 // change to vf. Closed form.
-bool family_vel(const Step1Context& c, Profile& out) {
+bool family_vel(const Step1Context& c, Profile& out, double* cruise_distance = nullptr) {
   const double vmax = c.l.vmax;
   const VelocityChange up = velocity_change(c.s.velocity, c.s.acceleration, vmax, c.l);
   const State s3 = apply(c.s, up);
@@ -854,6 +854,7 @@ bool family_vel(const Step1Context& c, Profile& out) {
   const State e = apply({s3.position, vmax, 0.0}, down);
   const double t4 = (c.pf - e.position) / vmax;
   if (!(t4 >= 0.0)) return false;
+  if (cruise_distance) *cruise_distance = c.pf - e.position;
   push(out, up, vmax);
   out.push(t4, 0.0);
   push(out, down, c.vf);
@@ -1079,6 +1080,73 @@ Polished polish_root(G&& g, double x0, double lo, double hi, double exact) {
   return {x_best, f_best};
 }
 
+// The root of g between a and b where g(a) = fa and g(b) = fb differ in sign: secant steps kept
+// inside the bracket, the weight of a side that stays halved (Illinois), until |g| <= exact.
+template <class G>
+double bracketed_root(G&& g, double a, double b, double fa, double fb, double exact) {
+  double wa = fa, wb = fb;
+  int stays = 0;
+  for (int it = 0; it < 100; ++it) {
+    double x = (a * wb - b * wa) / (wb - wa);
+    if (!(x > a && x < b)) x = 0.5 * (a + b);
+    if (x == a || x == b) break;
+    const double fx = g(x);
+    if (std::abs(fx) <= exact) return x;
+    if ((fx > 0.0) == (fa > 0.0)) {
+      a = x, fa = wa = fx;
+      if (stays < 0) wb *= 0.5;
+      stays = -1;
+    } else {
+      b = x, fb = wb = fx;
+      if (stays > 0) wa *= 0.5;
+      stays = 1;
+    }
+  }
+  return std::abs(fa) < std::abs(fb) ? a : b;
+}
+
+// Family NONE's member where its direction has one member (direction_has_one_member): along the
+// direction's chain the peak a1 rises from max(a0, ...) to amax and the end position is monotone.
+// In u (u² = a1² + C) the chain runs on the branch a1 = -sqrt(u² - C) from u = -sqrt(a0² + C) up to
+// u = -sqrt(C) while a1 < 0 (only from a0 < 0, with C >= 0), then on a1 = +sqrt(u² - C) down to the
+// range's end u_lo; the other parts of both branches need t1 < 0. So the member is where the
+// residual changes sign between those three points, found by bracketed steps to `exact`. Returns 1
+// with the root in `root`, 0 when the residual keeps its sign (no member), -1 when a point is within
+// `near` of the target or the range is empty: then the fit decides.
+int none_root_on_chain(const NoneEndPosition& none_end, double a0, double u_lo, double near, double exact,
+                       double& root) {
+  const double C = none_end.C;
+  auto g = [&](double u, double branch) {
+    const NoneEndPosition::Parts e = none_end.at(u);
+    return e.A + branch * std::sqrt(std::max(0.0, e.q)) * e.B;
+  };
+  const double a_start = std::max(a0, 0.0);  // where the branch a1 >= 0 begins
+  const double u_turn = -std::sqrt(std::max(0.0, a_start * a_start + C));
+  if (!(u_lo < u_turn)) return -1;
+  const double f_turn = g(u_turn, 1.0), f_end = g(u_lo, 1.0);
+  if (!(std::abs(f_turn) > near && std::abs(f_end) > near)) return -1;
+  const bool on_plus = (f_turn > 0.0) != (f_end > 0.0);
+  bool on_minus = false;
+  double u_start = 0.0, f_start = 0.0;
+  if (a0 < 0.0 && C >= 0.0) {
+    u_start = std::max(u_lo, -std::sqrt(a0 * a0 + C));
+    if (u_start < u_turn) {
+      f_start = g(u_start, -1.0);
+      if (!(std::abs(f_start) > near)) return -1;
+      on_minus = (f_start > 0.0) != (f_turn > 0.0);
+    }
+  }
+  if (on_plus && on_minus) return -1;  // not monotone to rounding
+  if (on_plus) {
+    root = bracketed_root([&](double u) { return g(u, 1.0); }, u_lo, u_turn, f_end, f_turn, exact);
+  } else if (on_minus) {
+    root = bracketed_root([&](double u) { return g(u, -1.0); }, u_start, u_turn, f_start, f_turn, exact);
+  } else {
+    return 0;
+  }
+  return 1;
+}
+
 // A state on a profile's last arcs (a recalculation near the end of a motion) carries rounding that
 // can put the exact member just outside the family (a duration of -1e-10): the members on the
 // family's boundaries are candidates when they end next to the target (validation decides).
@@ -1264,7 +1332,25 @@ void step1_polynomial(const Prefix& prefix, const State& s, double pf, double vf
     // polynomials accurate where the solutions are.
     const double u_lowest =
         std::max(amin, -std::sqrt(std::max(0.0, 2.0 * J * (c.l.vmax - vfm))) * (1.0 + 1e-9) - 1e-300);
-    {
+    // Where the direction has at most one member (direction_has_one_member), its families are tried
+    // from the cheapest and most often the solution, and the first member found ends the direction.
+    const bool unique = direction_has_one_member(v0, a0, vfm, J);
+    const int direction_start = found.count;
+    auto member_found = [&] { return unique && found.count > direction_start; };
+    Profile& m = found.scratch;
+    if (unique) {
+      // The cruise first: a member of any other family ends short of the cruise's start, so a cruise
+      // well beyond the validation's tolerance leaves them none.
+      m.reset(c.s);
+      double cruise = 0.0;
+      if (family_vel(c, m, &cruise)) {
+        const int before = found.count;
+        add_candidate(prefix, m, d, target, l, found);
+        const double clear = 1e-7 * (1.0 + std::abs(c.pf) + std::abs(c.s.position));
+        if (found.count > before && cruise > clear) continue;
+      }
+    }
+    auto solve_none = [&] {
       // NONE in the tail's bottom acceleration u ∈ [u_lowest, 0]: +J to the peak a1 = ±s, s² = u² - C,
       // -J to u, +J to zero; its end position A + s·B in closed form (NoneEndPosition).
       const NoneEndPosition none_end(v0, a0, vfm, dp, J);
@@ -1299,10 +1385,15 @@ void step1_polynomial(const Prefix& prefix, const State& s, double pf, double vf
       double roots[kMaxGradedRoots];
       bool continue_none = u_lo <= u_hi;
       other_branches = 0;
-      const int n = continue_none ? graded_polynomial_roots(raw, 4, u_lo, u_hi, roots) : 0;
+      int n = -1;
+      if (continue_none && unique)
+        n = none_root_on_chain(none_end, a0, u_lo, 1e-6 * (1.0 + std::abs(c.pf) + std::abs(c.s.position)),
+                               end_rounding(c), roots[0]);
+      const bool fitted = n < 0;
+      if (fitted) n = continue_none ? graded_polynomial_roots(raw, 4, u_lo, u_hi, roots) : 0;
       // Near the target at rest relative to vf, the other branch is the formal path that undoes its
       // first arc (t1 < 0): it ends on target for every u and the product carries no information.
-      if (continue_none && largest_product <= 1e-9 * largest_term) {
+      if (continue_none && fitted && largest_product <= 1e-9 * largest_term) {
         solve_family(c, d, prefix, family_none, none_domain(c), target, l, found);
         continue_none = false;
       }
@@ -1359,8 +1450,8 @@ void step1_polynomial(const Prefix& prefix, const State& s, double pf, double vf
           break;  // the branch had a member to polish
         }
       }
-    }
-    {
+    };
+    auto solve_acc1 = [&] {
       // ACC1 in t1: +J t1, -J to amin, plateau (quadratic in t1), +J to zero: degree 4.
       auto raw = [&](double t1) {
         const State s1 = integrate(start, J, t1);
@@ -1390,55 +1481,68 @@ void step1_polynomial(const Prefix& prefix, const State& s, double pf, double vf
         solve_polynomial(
             c, d, prefix, raw, 4, dom.parts[0].begin, dom.parts[dom.count - 1].end,
             [&](double t, Profile* out) { return family_acc1(c, t, out); }, target, l, found);
+    };
+    auto solve_acc0 = [&] {
+      const double a_top = at_amax.acceleration;
+      if (a_top > 0.0) {
+        // ACC0 in u ∈ [u_lowest, 0]: the plateau at a_top ends at v2 = vf + (2u² - a²)/(2J), then -J to u
+        // and +J to zero: degree 4.
+        auto raw_acc0 = [&](double u) {
+          const double v2 = vfm + (2.0 * u * u - a_top * a_top) / (2.0 * J);
+          const double t2 = (v2 - at_amax.velocity) / a_top;
+          const State s2{at_amax.position + t2 * (at_amax.velocity + 0.5 * a_top * t2), v2, a_top};
+          return integrate(integrate(s2, -J, (a_top - u) / J), J, -u / J).position - dp;
+        };
+        // The plateau's duration is non-negative where u² >= J(v(amax) - vf) + a²/2, and the velocity
+        // peak after it, vf + u²/J, stays within the limit; the bounds are widened by rounding.
+        const double w = J * (at_amax.velocity - vfm) + 0.5 * a_top * a_top;
+        const double u_hi = w > 0.0 ? -std::sqrt(w) * (1.0 - 1e-9) : 0.0;
+        const double u_peak =
+            -std::sqrt(std::max(0.0, J * (c.l.vmax + limit_tolerance(c.l.vmax) - vfm))) * (1.0 + 1e-9) - 1e-300;
+        const double u_lo = std::max(u_lowest, u_peak);
+        if (u_lo <= u_hi)
+          solve_polynomial(
+              c, d, prefix, raw_acc0, 4, u_lo, u_hi, [&](double u, Profile* out) { return family_acc0_u(c, u, out); },
+              target, l, found);
+        // ACC0_ACC1 in the plateau t2 (up to the velocity peak's limit): quadratic.
+        auto raw_acc0_acc1 = [&](double t2) {
+          const State s2 = integrate(at_amax, 0.0, t2);
+          const double t6 = (vfm - s2.velocity - (amax * amax - 2.0 * amin * amin) / (2.0 * J)) / amin;
+          State s3 = integrate(s2, -J, (amax - amin) / J);
+          s3.acceleration = amin;
+          return integrate(integrate(s3, 0.0, t6), J, -amin / J).position - dp;
+        };
+        const double t2_max = std::max(0.0, (c.l.vmax - amax * amax / (2.0 * J) - at_amax.velocity) / amax);
+        // The plateau at amin is non-negative where v2 = v(amax) + a·t2 >= vf - amax²/(2J) + amin²/J.
+        const double v2_min = vfm - amax * amax / (2.0 * J) + amin * amin / J;
+        const double v2_scale = std::abs(vfm) + std::abs(at_amax.velocity) + (amax * amax + amin * amin) / J;
+        const double t2_lo = std::max(0.0, (v2_min - at_amax.velocity - 1e-9 * v2_scale) / a_top);
+        // The velocity peak v(amax) + a·t2 + a²/(2J) is lowest without the plateau: where it is beyond
+        // the limit even there (by more than the validation's tolerance and rounding), the family is
+        // empty and t2_max above is only its clamp.
+        const bool peak_room =
+            at_amax.velocity + amax * amax / (2.0 * J) <= c.l.vmax + limit_tolerance(c.l.vmax) + 1e-9 * v2_scale;
+        if (peak_room && t2_lo <= t2_max && !member_found())
+          solve_polynomial(
+              c, d, prefix, raw_acc0_acc1, 2, t2_lo, t2_max,
+              [&](double t, Profile* out) { return family_acc0_acc1(c, t, out); }, target, l, found);
+      }
+    };
+    if (unique) {
+      // NONE, then the plateau at amax (ACC0 and ACC0_ACC1), then ACC1: 55 %, 26 % and 2 % of the
+      // `ruckig` family's DOFs (trying the plateaus first, where the member between both sides of
+      // the chain says so, saved nothing: NONE's fit is cheap where it has no member).
+      solve_none();
+      if (!member_found()) solve_acc0();
+      if (!member_found()) solve_acc1();
+    } else {
+      solve_none();
+      solve_acc1();
+      solve_acc0();
+      m.reset(c.s);
+      if (family_vel(c, m)) add_candidate(prefix, m, d, target, l, found);
     }
-    const double a_top = at_amax.acceleration;
-    if (a_top > 0.0) {
-      // ACC0 in u ∈ [u_lowest, 0]: the plateau at a_top ends at v2 = vf + (2u² - a²)/(2J), then -J to u
-      // and +J to zero: degree 4.
-      auto raw_acc0 = [&](double u) {
-        const double v2 = vfm + (2.0 * u * u - a_top * a_top) / (2.0 * J);
-        const double t2 = (v2 - at_amax.velocity) / a_top;
-        const State s2{at_amax.position + t2 * (at_amax.velocity + 0.5 * a_top * t2), v2, a_top};
-        return integrate(integrate(s2, -J, (a_top - u) / J), J, -u / J).position - dp;
-      };
-      // The plateau's duration is non-negative where u² >= J(v(amax) - vf) + a²/2, and the velocity
-      // peak after it, vf + u²/J, stays within the limit; the bounds are widened by rounding.
-      const double w = J * (at_amax.velocity - vfm) + 0.5 * a_top * a_top;
-      const double u_hi = w > 0.0 ? -std::sqrt(w) * (1.0 - 1e-9) : 0.0;
-      const double u_peak =
-          -std::sqrt(std::max(0.0, J * (c.l.vmax + limit_tolerance(c.l.vmax) - vfm))) * (1.0 + 1e-9) - 1e-300;
-      const double u_lo = std::max(u_lowest, u_peak);
-      if (u_lo <= u_hi)
-        solve_polynomial(
-            c, d, prefix, raw_acc0, 4, u_lo, u_hi, [&](double u, Profile* out) { return family_acc0_u(c, u, out); },
-            target, l, found);
-      // ACC0_ACC1 in the plateau t2 (up to the velocity peak's limit): quadratic.
-      auto raw_acc0_acc1 = [&](double t2) {
-        const State s2 = integrate(at_amax, 0.0, t2);
-        const double t6 = (vfm - s2.velocity - (amax * amax - 2.0 * amin * amin) / (2.0 * J)) / amin;
-        State s3 = integrate(s2, -J, (amax - amin) / J);
-        s3.acceleration = amin;
-        return integrate(integrate(s3, 0.0, t6), J, -amin / J).position - dp;
-      };
-      const double t2_max = std::max(0.0, (c.l.vmax - amax * amax / (2.0 * J) - at_amax.velocity) / amax);
-      // The plateau at amin is non-negative where v2 = v(amax) + a·t2 >= vf - amax²/(2J) + amin²/J.
-      const double v2_min = vfm - amax * amax / (2.0 * J) + amin * amin / J;
-      const double v2_scale = std::abs(vfm) + std::abs(at_amax.velocity) + (amax * amax + amin * amin) / J;
-      const double t2_lo = std::max(0.0, (v2_min - at_amax.velocity - 1e-9 * v2_scale) / a_top);
-      // The velocity peak v(amax) + a·t2 + a²/(2J) is lowest without the plateau: where it is beyond
-      // the limit even there (by more than the validation's tolerance and rounding), the family is
-      // empty and t2_max above is only its clamp.
-      const bool peak_room =
-          at_amax.velocity + amax * amax / (2.0 * J) <= c.l.vmax + limit_tolerance(c.l.vmax) + 1e-9 * v2_scale;
-      if (peak_room && t2_lo <= t2_max)
-        solve_polynomial(
-            c, d, prefix, raw_acc0_acc1, 2, t2_lo, t2_max,
-            [&](double t, Profile* out) { return family_acc0_acc1(c, t, out); }, target, l, found);
-    }
-    Profile& m = found.scratch;
-    m.reset(c.s);
-    if (family_vel(c, m)) add_candidate(prefix, m, d, target, l, found);
-    for (int k = 0; k < other_branches; ++k) {
+    for (int k = 0; k < other_branches && !member_found(); ++k) {
       const double sign = other_branch[k].sign;
       auto family = [&](double u, Profile* out) { return family_none_u(c, u, sign, out); };
       const Polished in_u =

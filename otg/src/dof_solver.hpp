@@ -67,6 +67,25 @@ struct DofLimits {
 /// tolerates.
 bool direction_excluded(const State& start, double pf, double vf, const DofLimits& limits, double d);
 
+/// Whether the direction whose first arc is +J (coordinates mirrored so) has at most one member,
+/// from (v0, a0) to vf under the jerk limit J: then Step 1 stops at the first member it finds there.
+/// Its members form one chain, each one's velocity at or above the one before it until that one ends
+/// (a longer first arc or plateau at amax, a later descent), and its end position grows along the
+/// chain when:
+/// - vf >= 0: after the one before it has ended, a member's velocity stays at or above vf >= 0;
+/// - a0 >= 0 and v_natural = v0 + a0²/(2J) >= 0: every member rises to a velocity peak
+///   vp >= v_natural >= 0 at zero acceleration, then descends to vf. The rise's displacement grows
+///   with vp (its velocity is at or above a lower rise's, and at or above vp >= 0 once that one has
+///   ended), and so does the descent's, (vp + vf)/2 times its duration T(vp) (it is symmetric in time): by
+///   T/2·(3vp - vf)/(2(vp - vf)) without a plateau and vp/|amin| + |amin|/(2J) with one, both > 0
+///   for vp >= 0 > vf; a cruise at vmax > 0 only adds.
+/// Not otherwise: with vf < 0 and a0 < 0 the members without a velocity peak come first, and a
+/// state at v0 >= 0 can then have two, as can one whose lowest peak is below zero
+/// (OtgClosedForms.ChainsEndInOrderWhereTheDirectionHasOneMember).
+inline bool direction_has_one_member(double v0, double a0, double vf, double J) {
+  return vf >= 0.0 || (a0 >= 0.0 && v0 + a0 * a0 / (2.0 * J) >= 0.0);
+}
+
 /// Step 1, position interface: the time-optimal profile from `start` to (pf, vf, 0), including a
 /// Variant B recovery prefix when `start` is, or will unavoidably be, outside the limits; and the
 /// blocked intervals of durations. False only when no valid profile was found.

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <random>
 #include <sstream>
@@ -299,6 +300,45 @@ TEST(OtgClosedForms, RemaindersOfShortMotionsAreFound) {
   }
 }
 
+// Random single-DOF problems of Step 1 for the tests built on a direction's members: limits
+// 10^U(-2, 2); a start position U(-4, 4); the start velocity and acceleration and the target
+// velocity on a limit, zero or within it. Only states Step 1 sees (after a brake: the acceleration
+// can return to zero within the velocity limits) are drawn.
+struct Step1Draw {
+  DofLimits l;
+  State s;
+  double vf;
+};
+// The draw in the coordinates of direction d (+1 or -1): positions, velocities and accelerations
+// times d, the limits swapped for d < 0.
+Step1Draw in_direction(const Step1Draw& p, double d) {
+  const DofLimits& l = p.l;
+  return {d > 0 ? l : DofLimits{-l.vmin, -l.vmax, -l.amin, -l.amax, l.jerk},
+          {d * p.s.position, d * p.s.velocity, d * p.s.acceleration},
+          d * p.vf};
+}
+class Step1Draws {
+ public:
+  explicit Step1Draws(std::uint64_t seed) : g_(seed) {}
+  // False when the draw is not a state Step 1 sees (a trial to skip).
+  bool next(Step1Draw& p) {
+    auto limit = [&] { return std::pow(10.0, -2.0 + 4.0 * U_(g_)); };
+    auto within = [&](double lo, double hi) {
+      const double r = U_(g_);
+      return r < 0.15 ? lo : r < 0.3 ? hi : r < 0.4 ? 0.0 : lo + (hi - lo) * U_(g_);
+    };
+    p.l = DofLimits{limit(), -limit(), limit(), -limit(), limit()};
+    p.s = State{4.0 * (2.0 * U_(g_) - 1.0), within(p.l.vmin, p.l.vmax), within(p.l.amin, p.l.amax)};
+    p.vf = within(p.l.vmin, p.l.vmax);
+    const double v_natural = p.s.velocity + p.s.acceleration * std::abs(p.s.acceleration) / (2.0 * p.l.jerk);
+    return v_natural <= p.l.vmax && v_natural >= p.l.vmin;
+  }
+
+ private:
+  std::mt19937_64 g_;
+  std::uniform_real_distribution<double> U_{0.0, 1.0};
+};
+
 // Step 1's direction bound (direction_excluded) never excludes the end of a member. Members of the
 // families whose first arc is +J (in the direction's coordinates) are built here directly from
 // their arcs over a grid of first-arc peaks, plateaus and cruises, ending at (vf, 0): +J to a1 (held
@@ -309,25 +349,19 @@ TEST(OtgClosedForms, RemaindersOfShortMotionsAreFound) {
 // positions must not be excluded; the bound must still exclude some targets (it is not vacuous).
 TEST(OtgClosedForms, DirectionBoundNeverExcludesAMember) {
   REFLEXPLAN_SEEDED(13);
-  std::mt19937_64 g(seed);
-  std::uniform_real_distribution<double> U(0.0, 1.0);
-  auto limit = [&] { return std::pow(10.0, -2.0 + 4.0 * U(g)); };
+  Step1Draws draws(seed);
   long members = 0, excluded_targets = 0;
   for (int trial = 0; trial < 3000; ++trial) {
-    const DofLimits l{limit(), -limit(), limit(), -limit(), limit()};
-    auto within = [&](double lo, double hi) {
-      const double r = U(g);
-      return r < 0.15 ? lo : r < 0.3 ? hi : r < 0.4 ? 0.0 : lo + (hi - lo) * U(g);
-    };
-    const State s{4.0 * (2.0 * U(g) - 1.0), within(l.vmin, l.vmax), within(l.amin, l.amax)};
-    const double vf = within(l.vmin, l.vmax);
-    // A state Step 1 sees (after a brake): the acceleration can return to zero within the limits.
-    const double v_natural = s.velocity + s.acceleration * std::abs(s.acceleration) / (2.0 * l.jerk);
-    if (v_natural > l.vmax || v_natural < l.vmin) continue;
+    Step1Draw p;
+    if (!draws.next(p)) continue;
+    const DofLimits& l = p.l;
+    const State& s = p.s;
+    const double vf = p.vf;
     for (double d : {+1.0, -1.0}) {
-      const double J = l.jerk, amax = d > 0 ? l.amax : -l.amin, amin = d > 0 ? l.amin : -l.amax;
-      const State sm{d * s.position, d * s.velocity, d * s.acceleration};
-      const double vfm = d * vf;
+      const Step1Draw m = in_direction(p, d);
+      const double J = l.jerk, amax = m.l.amax, amin = m.l.amin;
+      const State& sm = m.s;
+      const double vfm = m.vf;
       auto check = [&](const State& end, const char* what) {
         ++members;
         ASSERT_NEAR(end.acceleration, 0.0, 1e-9 * (1.0 + amax - amin)) << what << " trial " << trial;
@@ -361,7 +395,7 @@ TEST(OtgClosedForms, DirectionBoundNeverExcludesAMember) {
         for (int k = 0; k <= (i == 40 ? 6 : 0); ++k) {  // plateaus at amax
           const double t2 = k == 0 ? 0.0 : std::pow(10.0, -3.0 + k) / amax;
           const State peak = integrate(integrate(head, 0.0, t2), -J, a1 / J);
-          const double vmax = d > 0 ? l.vmax : -l.vmin;
+          const double vmax = m.l.vmax;
           if (peak.velocity < vfm || peak.velocity > vmax * (1.0 + 1e-9)) continue;  // valid members only
           check(descend(peak), "peak");
           if (peak.velocity > 0.0)
@@ -372,6 +406,96 @@ TEST(OtgClosedForms, DirectionBoundNeverExcludesAMember) {
   }
   EXPECT_GT(members, 20000);
   EXPECT_GT(excluded_targets, members / 4);  // the bound does exclude far targets behind
+}
+
+// Where direction_has_one_member holds, Step 1 stops at the first member it finds in a direction.
+// The direction's chain of members (first arc +J in its coordinates) is built here from its arcs:
+// the peak a1 rising from a0 to amax, then the plateau at amax growing, each followed by the
+// descent to (vf, 0) (-J to u, or to amin with a plateau there, then +J to zero), until the velocity
+// peak reaches vmax; then the cruise there. Along it the end position must not fall back where the
+// condition holds; where it does not, some chains must fall back (two members for one target), from
+// states moving forward with a0 < 0 and from states with a0 >= 0 whose lowest peak is below zero.
+TEST(OtgClosedForms, ChainsEndInOrderWhereTheDirectionHasOneMember) {
+  REFLEXPLAN_SEEDED(17);
+  Step1Draws draws(seed);
+  long chains = 0, falling_back = 0, falling_back_forward = 0, falling_back_low_peak = 0;
+  for (int trial = 0; trial < 4000; ++trial) {
+    Step1Draw p;
+    if (!draws.next(p)) continue;
+    for (double d : {+1.0, -1.0}) {
+      const Step1Draw m = in_direction(p, d);
+      const double J = m.l.jerk, amax = m.l.amax, amin = m.l.amin, vmax = m.l.vmax;
+      const State& sm = m.s;
+      const double vfm = m.vf;
+      // From x (acceleration a1 >= amin) -J first down to (vfm, 0); false when no such descent.
+      auto descend = [&](State x, State& end) {
+        const double a1 = x.acceleration, u2 = 0.5 * a1 * a1 - J * (vfm - x.velocity);
+        if (u2 < 0.0 || (a1 < 0.0 && u2 < a1 * a1)) return false;
+        const double u = -std::sqrt(u2);
+        if (u >= amin) {
+          end = integrate(integrate(x, -J, (a1 - u) / J), J, -u / J);
+          return true;
+        }
+        const double hold = (vfm - x.velocity - (a1 * a1 - 2.0 * amin * amin) / (2.0 * J)) / amin;
+        x = integrate(x, -J, (a1 - amin) / J);
+        x.acceleration = amin;
+        end = integrate(integrate(x, 0.0, hold), J, -amin / J);
+        return true;
+      };
+      std::vector<double> ends;
+      auto peak_velocity = [&](const State& x) { return x.velocity + x.acceleration * x.acceleration / (2.0 * J); };
+      State e, boundary = sm;
+      bool reached_vmax = false;
+      for (int i = 0; i <= 400 && !reached_vmax; ++i) {
+        const double a1 = sm.acceleration + (amax - sm.acceleration) * i / 400.0;
+        const State head = integrate(sm, J, (a1 - sm.acceleration) / J);
+        if (a1 >= 0.0 && peak_velocity(head) > vmax) {
+          reached_vmax = true;  // the peak reaches vmax with a1 = sqrt(J(vmax - v0) + a0²/2)
+          boundary = integrate(
+              sm, J,
+              (std::sqrt(J * (vmax - sm.velocity) + 0.5 * sm.acceleration * sm.acceleration) - sm.acceleration) / J);
+        } else if (descend(head, e)) {
+          ends.push_back(e.position);
+        }
+      }
+      if (!reached_vmax && amax > sm.acceleration) {
+        const State top = integrate(sm, J, (amax - sm.acceleration) / J);
+        const double t2_max = (vmax - peak_velocity(top)) / amax;
+        for (int k = 1; k < 100 && t2_max > 0.0; ++k)  // the last, at vmax, follows
+          if (descend(integrate(top, 0.0, t2_max * k / 100.0), e)) ends.push_back(e.position);
+        reached_vmax = t2_max > 0.0;
+        boundary = integrate(top, 0.0, std::max(0.0, t2_max));
+      }
+      if (reached_vmax) {
+        // The peak at vmax, then cruises there.
+        State peak = integrate(boundary, -J, boundary.acceleration / J);
+        peak.acceleration = 0.0;
+        for (double t4 : {0.0, 1e-3, 1.0})
+          if (descend(integrate(peak, 0.0, t4), e)) ends.push_back(e.position);
+      }
+      if (ends.size() < 2) continue;
+      ++chains;
+      double extent = 0.0;
+      for (double p : ends) extent = std::max(extent, std::abs(p - sm.position));
+      const double rounding = 1e-10 * (1.0 + std::abs(sm.position) + extent);
+      bool falls_back = false;
+      for (std::size_t k = 1; k < ends.size(); ++k) falls_back |= ends[k] < ends[k - 1] - rounding;
+      if (direction_has_one_member(sm.velocity, sm.acceleration, vfm, J)) {
+        EXPECT_FALSE(falls_back) << "trial " << trial << " d " << d << " v0 " << sm.velocity << " a0 "
+                                 << sm.acceleration << " vf " << vfm;
+      } else if (falls_back) {
+        ++falling_back;
+        if (sm.velocity >= 0.0 && sm.acceleration < 0.0) ++falling_back_forward;
+        if (sm.acceleration >= 0.0) ++falling_back_low_peak;
+      }
+    }
+  }
+  EXPECT_GT(chains, 3000);
+  EXPECT_GT(falling_back, 0);           // the condition is needed:
+  EXPECT_GT(falling_back_forward, 0);   // v0 >= 0 with a0 < 0 is not enough,
+  EXPECT_GT(falling_back_low_peak, 0);  // nor a0 >= 0 with a peak below zero
+  std::printf("chains %ld, falling back outside the condition %ld (%ld forward with a0 < 0, %ld with a0 >= 0)\n",
+              chains, falling_back, falling_back_forward, falling_back_low_peak);
 }
 
 // A state cruising below its velocity limit (a synchronized DOF, seed 69 problem 79164 of the soak):
