@@ -2,3 +2,8 @@
 add_executable(otg_bench otg_bench.cpp)
 target_link_libraries(otg_bench PRIVATE reflexplan::otg reflexplan::scenarios benchmark::benchmark)
 set_target_properties(otg_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+
+# Two builds of calculate alternated in one process (scripts/otg-ab builds the shared libraries).
+add_executable(otg_ab otg_ab.cpp)
+target_link_libraries(otg_ab PRIVATE reflexplan::otg reflexplan::scenarios ${CMAKE_DL_LIBS})
+set_target_properties(otg_ab PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
