@@ -339,8 +339,11 @@ struct Target {
 // The velocity where a segment from `s` passes zero acceleration strictly inside it (its velocity
 // extremum), into `v`; false when it has none there.
 bool interior_velocity_extremum(const State& s, const Segment& seg, double& v) {
-  if (seg.jerk == 0.0) return false;
-  const double tz = -s.acceleration / seg.jerk;
+  // Only an acceleration heading towards zero crosses it (the signs first: most segments have none,
+  // and the division is slow).
+  const double a = s.acceleration, j = seg.jerk;
+  if (!((a > 0.0 && j < 0.0) || (a < 0.0 && j > 0.0))) return false;
+  const double tz = -a / j;
   if (!(tz > 0.0 && tz < seg.duration)) return false;
   v = integrate(s, seg.jerk, tz).velocity;
   return true;
