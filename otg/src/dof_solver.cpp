@@ -1109,7 +1109,7 @@ double bracketed_root(G&& g, double a, double b, double fa, double fb, double ex
 }
 
 // Family NONE's member where its direction has one member (direction_has_one_member): along the
-// direction's chain the peak a1 rises from max(a0, ...) to amax and the end position is monotone.
+// direction's chain the peak a1 rises from a0 to amax and the end position is monotone.
 // In u (u² = a1² + C) the chain runs on the branch a1 = -sqrt(u² - C) from u = -sqrt(a0² + C) up to
 // u = -sqrt(C) while a1 < 0 (only from a0 < 0, with C >= 0), then on a1 = +sqrt(u² - C) down to the
 // range's end u_lo; the other parts of both branches need t1 < 0. So the member is where the

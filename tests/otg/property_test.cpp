@@ -358,6 +358,16 @@ TEST(OtgProperty, SoakProblemsReversedBetweenTheVelocityLimitsPass) {
   expect_soak_problems_pass({{28, 112367}, {70, 75923}});
 }
 
+// A recalculation of a phase-synchronized velocity-interface trajectory (found by the soak, seed 206
+// problem 161008, `book`): DOF 0 comes from 458 m/s, outside its limits, along the line whose jerk
+// is DOF 3's (1.08 m/s³, against DOF 0's 616), and passes its limit -41.5 m/s to -51.8 m/s as that
+// jerk makes unavoidable. The state fed back at t = 30.7 s lies 2e-13 off the line, which calculate
+// still follows (its collinearity is to 1e-12), but the check judged it by 1e-13 and so held DOF 0
+// to its own jerk. The check now takes the line's jerk wherever the trajectory is phase-synchronized.
+TEST(OtgProperty, SoakProblemWithAVelocityLineFedBackOffTheLinePasses) {
+  expect_soak_problems_pass({{206, 161008}});
+}
+
 // Motions of a few 1e-11 m, or less, at positions of metres (found by the soak, seeds 41, 52, 62):
 // the end position as a function of the duration touches the target (a double root), and the
 // rounding of the positions splits the touching point into two solutions 3e-3 of the duration
