@@ -174,10 +174,9 @@ std::string check_trajectory(const otg::Input& in, const otg::Trajectory& traj, 
 
   // Phase synchronization moves along one line with the tightest of the DOFs' jerk limits scaled
   // to the line, so a DOF brakes an out-of-limit state with that jerk, not its own: the Variant B
-  // rules below use the effective jerk, wherever the trajectory is phase-synchronized. Whether it is
-  // was judged by collinearity to 1e-13 before, tighter than calculate's 1e-12: a state fed back
-  // from a phase-synchronized trajectory, off the line by 2e-13 and still synchronized along it,
-  // was then held to its own jerk (seed 206 problem 161008 of the soak).
+  // rules below use the effective jerk wherever calculate phase-synchronized the trajectory. (Judging
+  // collinearity again here, more tightly than calculate's 1e-12, held a state fed back 2e-13 off its
+  // line, and still synchronized along it, to its own jerk: seed 206 problem 161008 of the soak.)
   std::vector<double> brake_jerk(in.max_jerk);
   std::vector<double> line;
   const bool phase_line = in.synchronization == otg::Synchronization::phase && traj.phase_synchronized &&
