@@ -1341,17 +1341,18 @@ void step1_polynomial(const Prefix& prefix, const State& s, double pf, double vf
     const int direction_start = found.count;
     auto member_found = [&] { return unique && found.count > direction_start; };
     Profile& m = found.scratch;
+    // VEL (closed form); true when its member was added, with the cruise's distance (m) in `cruise`.
+    auto solve_vel = [&](double* cruise) {
+      m.reset(c.s);
+      const int before = found.count;
+      if (family_vel(c, m, cruise)) add_candidate(prefix, m, d, target, l, found);
+      return found.count > before;
+    };
     if (unique) {
       // The cruise first: a member of any other family ends short of the cruise's start, so a cruise
       // well beyond the validation's tolerance leaves them none.
-      m.reset(c.s);
       double cruise = 0.0;
-      if (family_vel(c, m, &cruise)) {
-        const int before = found.count;
-        add_candidate(prefix, m, d, target, l, found);
-        const double clear = 1e-7 * (1.0 + std::abs(c.pf) + std::abs(c.s.position));
-        if (found.count > before && cruise > clear) continue;
-      }
+      if (solve_vel(&cruise) && cruise > 1e-7 * (1.0 + std::abs(c.pf) + std::abs(c.s.position))) continue;
     }
     auto solve_none = [&] {
       // NONE in the tail's bottom acceleration u ∈ [u_lowest, 0]: +J to the peak a1 = ±s, s² = u² - C,
@@ -1542,8 +1543,7 @@ void step1_polynomial(const Prefix& prefix, const State& s, double pf, double vf
       solve_none();
       solve_acc1();
       solve_acc0();
-      m.reset(c.s);
-      if (family_vel(c, m)) add_candidate(prefix, m, d, target, l, found);
+      solve_vel(nullptr);
     }
     for (int k = 0; k < other_branches && !member_found(); ++k) {
       const double sign = other_branch[k].sign;
