@@ -18,6 +18,7 @@
 #include <cmath>
 #include <limits>
 #include <new>
+#include <utility>
 
 namespace reflexplan::otg::detail {
 
@@ -1083,33 +1084,33 @@ Polished polish_root(G&& g, double x0, double lo, double hi, double exact) {
   return {x_best, f_best};
 }
 
-// The root of g between a and b where g(a) = fa and g(b) = fb differ in sign: secant steps kept
-// inside the bracket, the weight of a side that stays halved (Illinois), until |g| <= exact.
-template <class G>
-double bracketed_root(G&& g, double a, double b, double fa, double fb, double exact) {
-  double wa = fa, wb = fb;
-  int stays = 0;
+// The root of g between a and b where g(a) = fa and g(b) = fb differ in sign, until |g| <= exact:
+// Newton steps from the secant point (`g_slope(x)` gives g and its slope there), the bracket
+// narrowed by each, and its midpoint where a Newton step leaves it or the last one has not halved
+// |g|.
+template <class GSlope>
+double bracketed_root(GSlope&& g_slope, double a, double b, double fa, double fb, double exact) {
+  double x = (a * fb - b * fa) / (fb - fa), f_last = INFINITY;
   for (int it = 0; it < 100; ++it) {
-    double x = (a * wb - b * wa) / (wb - wa);
     if (!(x > a && x < b)) x = 0.5 * (a + b);
     if (x == a || x == b) break;
-    const double fx = g(x);
+    const auto [fx, slope] = g_slope(x);
     if (std::abs(fx) <= exact) return x;
     if ((fx > 0.0) == (fa > 0.0)) {
-      a = x, fa = wa = fx;
-      if (stays < 0) wb *= 0.5;
-      stays = -1;
+      a = x, fa = fx;
     } else {
-      b = x, fb = wb = fx;
-      if (stays > 0) wa *= 0.5;
-      stays = 1;
+      b = x, fb = fx;
     }
+    const double newton = x - fx / slope;
+    const bool progress = std::abs(fx) <= 0.5 * f_last;
+    x = progress && newton > a && newton < b ? newton : 0.5 * (a + b);
+    f_last = progress ? std::abs(fx) : INFINITY;
   }
   return std::abs(fa) < std::abs(fb) ? a : b;
 }
 
-// Family NONE's member where its direction has one member (direction_has_one_member): along the
-// direction's chain the peak a1 rises from a0 to amax and the end position is monotone.
+// Family NONE's member where its direction has one member (DirectionBound::one_member): along the
+// direction's chain the peak a1 rises from a0 to amax, and the end position crosses the target once.
 // In u (u² = a1² + C) the chain runs on the branch a1 = -sqrt(u² - C) from u = -sqrt(a0² + C) up to
 // u = -sqrt(C) while a1 < 0 (only from a0 < 0, with C >= 0), then on a1 = +sqrt(u² - C) down to the
 // range's end u_lo; the other parts of both branches need t1 < 0. So the member is where the
@@ -1122,6 +1123,13 @@ int none_root_on_chain(const NoneEndPosition& none_end, double a0, double u_lo, 
   auto g = [&](double u, double branch) {
     const NoneEndPosition::Parts e = none_end.at(u);
     return e.A + branch * std::sqrt(std::max(0.0, e.q)) * e.B;
+  };
+  // g and its slope in u: A' = -(2·vf/J + 3u²/J²), B' = 2u/J², sqrt(q)' = u/sqrt(q).
+  auto g_slope = [&](double u, double branch) {
+    const NoneEndPosition::Parts e = none_end.at(u);
+    const double root_q = std::sqrt(std::max(0.0, e.q)), u_iJ2 = u * none_end.iJ2;
+    const double slope = -(none_end.two_vf_iJ + 3.0 * u * u_iJ2) + branch * (u / root_q * e.B + root_q * 2.0 * u_iJ2);
+    return std::pair<double, double>{e.A + branch * root_q * e.B, slope};
   };
   const double a_start = std::max(a0, 0.0);  // where the branch a1 >= 0 begins
   const double u_turn = -std::sqrt(std::max(0.0, a_start * a_start + C));
@@ -1141,9 +1149,9 @@ int none_root_on_chain(const NoneEndPosition& none_end, double a0, double u_lo, 
   }
   if (on_plus && on_minus) return -1;  // not monotone to rounding
   if (on_plus) {
-    root = bracketed_root([&](double u) { return g(u, 1.0); }, u_lo, u_turn, f_end, f_turn, exact);
+    root = bracketed_root([&](double u) { return g_slope(u, 1.0); }, u_lo, u_turn, f_end, f_turn, exact);
   } else if (on_minus) {
-    root = bracketed_root([&](double u) { return g(u, -1.0); }, u_start, u_turn, f_start, f_turn, exact);
+    root = bracketed_root([&](double u) { return g_slope(u, -1.0); }, u_start, u_turn, f_start, f_turn, exact);
   } else {
     return 0;
   }
@@ -1254,11 +1262,12 @@ void solve_polynomial(const Step1Context& c, double d, const Prefix& prefix, Raw
 // the largest velocity (seed 12: 3.3e-11 m/s on a plateau at 2e-5 m/s² is 1.6 µs, 3.6e-5 m at
 // 22 m/s); a velocity up to dv below the change's, for as long as the member runs without its
 // cruise at vmax; limits exceeded by their tolerance; and the rounding of the positions. That alone
-// excludes about a third of the directions of the issue's `ruckig` family; with the bound for
-// vf < 0 below, 43 %.
+// excludes about a third of the directions of the issue's `ruckig` family; with the bounds for
+// vf < 0 below, 46 %.
 //
 // The bound for both directions: the velocity change is computed once, in original coordinates (in a
-// direction's coordinates it is the mirror image, bit for bit).
+// direction's coordinates it is the mirror image, bit for bit). It also says where a direction has
+// at most one member (one_member), with the same margin.
 class DirectionBound {
  public:
   DirectionBound(const State& s, double pf, double vf, const DofLimits& l, const ChangeToTarget& change)
@@ -1272,17 +1281,55 @@ class DirectionBound {
     // ended: its velocity stays at or above the change's, extended at vf, so up to T_change it is
     // ahead, and after it runs backward at no more than |vf|. That takes no longer than its three
     // arcs, a plateau at amax rising from vf towards zero and one at amin falling from zero to vf
-    // (a cruise is at vmax > 0). From a state that moves forward until its acceleration is back at
-    // zero (v and v_natural >= 0), it runs backward only on its last descent: |vf| over the plateau
-    // at amin and three arcs between the accelerations involved.
+    // (a cruise is at vmax > 0).
+    // From a state that moves forward until its acceleration is back at zero (v and v_natural >= 0),
+    // a member moves forward until its last descent passes zero velocity, and so does the change
+    // (its velocity is below the member's): both are ahead of the start and of the change's zero
+    // crossing then, so at or beyond max(p_start, p_change) until then. From there the member
+    // runs backward on what is left of its descent, the time-optimal change from (0, a), a <= 0,
+    // to vf, and no such change runs back farther than the one from (0, 0): with V = |vf|, J and
+    // the acceleration limit A taken as 1, its length from acceleration -x is P³ - P·x² + x³/3,
+    // P = sqrt(V + x²/2), without a plateau and falls with x (by x(P - x)²/(2P)), as it does with
+    // the plateau at A (by x(A - x)²/(2A)).
+    double ahead = d * p_change_;  // where every member ends, less `backward` and the margin
     double backward = 0.0;
     if (vf < 0.0) {
-      double t_backward = 3.0 * (m.amax - m.amin) / m.jerk + -vf / m.amax + -vf / -m.amin;
       const double v_natural = v0 + a0 * std::abs(a0) / (2.0 * m.jerk);
-      if (v0 >= 0.0 && v_natural >= 0.0)
-        t_backward = std::min(t_backward, -vf / -m.amin + 3.0 * (std::abs(a0) - m.amin) / m.jerk);
-      backward = -vf * t_backward;
+      if (v0 >= 0.0 && v_natural >= 0.0) {
+        backward = -apply(State{0.0, 0.0, 0.0}, velocity_change(0.0, 0.0, vf, m)).position;
+        ahead = std::max(ahead, d * s_.position);
+      } else {
+        backward = -vf * (3.0 * (m.amax - m.amin) / m.jerk + -vf / m.amax + -vf / -m.amin);
+      }
     }
+    return d * pf_ < ahead - (backward + margin(v0, a0, vf, m));
+  }
+
+  // Whether the direction has at most one member: where direction_has_one_member says so, and from
+  // a state with a0 >= 0 (in the direction's coordinates) also where vf < 0 and v_natural < 0
+  // when the target lies beyond the end of the member with the lowest velocity peak by more than
+  // the margin. Each member's first arc ends at a >= a0 >= 0, so each has a velocity peak vp at zero
+  // acceleration, vp in [max(v_natural, vf), vmax]: its rise is the time-optimal change to (vp, 0),
+  // its descent the one from there to (vf, 0) (a cruise at vmax only adds). Their end E(vp) has the
+  // slope vp·(1/P1 + 1/P2) + (P1 + P2)/(2J), P1 and P2 the changes' peak accelerations (the cruise
+  // family's slope, see cruise_member, with no time left to cruise): positive for vp >= 0, and
+  // increasing below, where both terms grow with vp. So E falls to its lowest value and then only
+  // rises: a target beyond E at the lowest peak is reached once, on the rising side.
+  bool one_member(double d) const {
+    const DofLimits m = mirrored(l_, d);
+    const double vf = d * vf_, v0 = d * s_.velocity, a0 = d * s_.acceleration, J = m.jerk;
+    if (direction_has_one_member(v0, a0, vf, J)) return true;
+    if (!(a0 >= 0.0)) return false;
+    const double v_lowest = std::max(v0 + a0 * a0 / (2.0 * J), vf);
+    const State top = apply(State{d * s_.position, v0, a0}, velocity_change(v0, a0, v_lowest, m));
+    const double e_lowest = apply(State{top.position, v_lowest, 0.0}, velocity_change(v_lowest, 0.0, vf, m)).position;
+    return d * pf_ > e_lowest + margin(v0, a0, vf, m);
+  }
+
+ private:
+  // What validation lets a member get away with and the rounding of the positions (class comment),
+  // in the direction's coordinates.
+  double margin(double v0, double a0, double vf, const DofLimits& m) const {
     const double T = T_;
     const double v_range = std::abs(v0) + std::abs(vf) + m.vmax - m.vmin;
     const double dv = 1e-9 * (1.0 + v_range);
@@ -1292,11 +1339,9 @@ class DirectionBound {
     const double t_without_cruise = 3.0 * (m.amax - m.amin) / m.jerk + (v_range + 1.0) * 2.0 / a_least;
     const double rounding = 1e-6 * (1.0 + std::abs(pf_) + std::abs(s_.position) + (std::abs(v0) + std::abs(vf)) * T +
                                     (std::abs(a0) + m.amax - m.amin) * T * T);
-    const double margin = v_range * time_gained + dv * t_without_cruise + rounding + backward;
-    return d * pf_ < d * p_change_ - margin;
+    return v_range * time_gained + dv * t_without_cruise + rounding;
   }
 
- private:
   State s_;
   double pf_, vf_;
   DofLimits l_;
@@ -1307,6 +1352,10 @@ class DirectionBound {
 
 bool direction_excluded(const State& s, double pf, double vf, const DofLimits& l, double d) {
   return DirectionBound(s, pf, vf, l, ChangeToTarget(s, vf, l)).excludes(d);
+}
+
+bool one_member_in_direction(const State& s, double pf, double vf, const DofLimits& l, double d) {
+  return DirectionBound(s, pf, vf, l, ChangeToTarget(s, vf, l)).one_member(d);
 }
 
 namespace {
@@ -1335,9 +1384,9 @@ void step1_polynomial(const Prefix& prefix, const State& s, double pf, double vf
     // polynomials accurate where the solutions are.
     const double u_lowest =
         std::max(amin, -std::sqrt(std::max(0.0, 2.0 * J * (c.l.vmax - vfm))) * (1.0 + 1e-9) - 1e-300);
-    // Where the direction has at most one member (direction_has_one_member), its families are tried
-    // from the cheapest and most often the solution, and the first member found ends the direction.
-    const bool unique = direction_has_one_member(v0, a0, vfm, J);
+    // Where the direction has at most one member (DirectionBound::one_member), its families are
+    // tried from the cheapest and most often the solution, and the first member found ends it.
+    const bool unique = bound.one_member(d);
     const int direction_start = found.count;
     auto member_found = [&] { return unique && found.count > direction_start; };
     Profile& m = found.scratch;

@@ -86,6 +86,12 @@ inline bool direction_has_one_member(double v0, double a0, double vf, double J) 
   return vf >= 0.0 || (a0 >= 0.0 && v0 + a0 * a0 / (2.0 * J) >= 0.0);
 }
 
+/// Whether Step 1 may stop at the first member it finds in the direction whose first arc has the
+/// sign of `d` (+1 or -1), from `start` to (pf, vf, 0): where direction_has_one_member holds, and
+/// from a start with d·a0 >= 0 also where the target lies beyond the end of the direction's member
+/// with the lowest velocity peak (its members' ends fall to a lowest one and then only rise).
+bool one_member_in_direction(const State& start, double pf, double vf, const DofLimits& limits, double d);
+
 /// Step 1, position interface: the time-optimal profile from `start` to (pf, vf, 0), including a
 /// Variant B recovery prefix when `start` is, or will unavoidably be, outside the limits; and the
 /// blocked intervals of durations. False only when no valid profile was found.

@@ -415,10 +415,14 @@ TEST(OtgClosedForms, DirectionBoundNeverExcludesAMember) {
 // peak reaches vmax; then the cruise there. Along it the end position must not fall back where the
 // condition holds; where it does not, some chains must fall back (two members for one target), from
 // states moving forward with a0 < 0 and from states with a0 >= 0 whose lowest peak is below zero.
+// Those from a0 >= 0 fall only before they rise, and one_member_in_direction, which lets Step 1
+// stop at the first member also beyond their lowest-peak member, must never do so for a target
+// the chain crosses twice.
 TEST(OtgClosedForms, ChainsEndInOrderWhereTheDirectionHasOneMember) {
   REFLEXPLAN_SEEDED(17);
   Step1Draws draws(seed);
   long chains = 0, falling_back = 0, falling_back_forward = 0, falling_back_low_peak = 0;
+  long stopping_targets = 0, stopping_beyond_lowest_peak = 0;
   for (int trial = 0; trial < 4000; ++trial) {
     Step1Draw p;
     if (!draws.next(p)) continue;
@@ -480,6 +484,30 @@ TEST(OtgClosedForms, ChainsEndInOrderWhereTheDirectionHasOneMember) {
       const double rounding = 1e-10 * (1.0 + std::abs(sm.position) + extent);
       bool falls_back = false;
       for (std::size_t k = 1; k < ends.size(); ++k) falls_back |= ends[k] < ends[k - 1] - rounding;
+      // From a0 >= 0 every chain falls to its lowest end, if at all, and then only rises: a target
+      // beyond its first end (the member with the lowest velocity peak) has one member there too.
+      if (sm.acceleration >= 0.0) {
+        bool rose = false, falls_after_rising = false;
+        for (std::size_t k = 1; k < ends.size(); ++k) {
+          if (ends[k] > ends[k - 1] + rounding) rose = true;
+          if (rose && ends[k] < ends[k - 1] - rounding) falls_after_rising = true;
+        }
+        EXPECT_FALSE(falls_after_rising) << "trial " << trial << " d " << d << " v0 " << sm.velocity << " a0 "
+                                         << sm.acceleration << " vf " << vfm;
+      }
+      // Step 1 stops at the first member only where the chain reaches the target once: targets
+      // between neighbouring ends, crossed at least there.
+      for (std::size_t k = 1; k < ends.size(); k += 1 + ends.size() / 8) {
+        const double target = 0.5 * (ends[k - 1] + ends[k]);
+        int crossings = 0;
+        for (std::size_t i = 1; i < ends.size(); ++i)
+          crossings += (ends[i - 1] < target - rounding && ends[i] > target + rounding) ||
+                       (ends[i - 1] > target + rounding && ends[i] < target - rounding);
+        if (!one_member_in_direction(p.s, d * target, p.vf, p.l, d)) continue;
+        ++stopping_targets;
+        if (!direction_has_one_member(sm.velocity, sm.acceleration, vfm, J)) ++stopping_beyond_lowest_peak;
+        EXPECT_LE(crossings, 1) << "trial " << trial << " d " << d << " target " << target;
+      }
       if (direction_has_one_member(sm.velocity, sm.acceleration, vfm, J)) {
         EXPECT_FALSE(falls_back) << "trial " << trial << " d " << d << " v0 " << sm.velocity << " a0 "
                                  << sm.acceleration << " vf " << vfm;
@@ -491,11 +519,53 @@ TEST(OtgClosedForms, ChainsEndInOrderWhereTheDirectionHasOneMember) {
     }
   }
   EXPECT_GT(chains, 3000);
-  EXPECT_GT(falling_back, 0);           // the condition is needed:
-  EXPECT_GT(falling_back_forward, 0);   // v0 >= 0 with a0 < 0 is not enough,
-  EXPECT_GT(falling_back_low_peak, 0);  // nor a0 >= 0 with a peak below zero
-  std::printf("chains %ld, falling back outside the condition %ld (%ld forward with a0 < 0, %ld with a0 >= 0)\n",
-              chains, falling_back, falling_back_forward, falling_back_low_peak);
+  EXPECT_GT(falling_back, 0);                 // the condition is needed:
+  EXPECT_GT(falling_back_forward, 0);         // v0 >= 0 with a0 < 0 is not enough,
+  EXPECT_GT(falling_back_low_peak, 0);        // nor a0 >= 0 with a peak below zero
+  EXPECT_GT(stopping_beyond_lowest_peak, 0);  // which a target beyond the lowest-peak member is
+  std::printf(
+      "chains %ld, falling back outside the condition %ld (%ld forward with a0 < 0, %ld with a0 >= 0); "
+      "targets Step 1 stops at %ld, %ld of them beyond the lowest-peak member\n",
+      chains, falling_back, falling_back_forward, falling_back_low_peak, stopping_targets, stopping_beyond_lowest_peak);
+}
+
+// Step 1's direction bound from a state moving forward (DirectionBound): what is left of a member's
+// last descent once its velocity passes zero, the time-optimal change from (0, a), a <= 0, to
+// (vf, 0), runs back no farther than the one from (0, 0), with or without the plateau at amin.
+TEST(OtgClosedForms, DescentFromZeroAccelerationRunsBackFarthest) {
+  REFLEXPLAN_SEEDED(19);
+  std::mt19937_64 g(seed);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  auto limit = [&] { return std::pow(10.0, -2.0 + 4.0 * U(g)); };
+  long plateaus = 0, checked = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    const double J = limit(), amin = -limit(), vf = -limit();
+    // From (0, a) -J to u (or to amin and a plateau there), +J to zero, ending at vf.
+    auto descent = [&](double a) {
+      State x{0.0, 0.0, a};
+      const double u2 = 0.5 * a * a - J * vf;
+      const double u = -std::sqrt(u2);
+      if (u >= amin) return integrate(integrate(x, -J, (a - u) / J), J, -u / J);
+      ++plateaus;
+      const double hold = (vf - (a * a - 2.0 * amin * amin) / (2.0 * J)) / amin;
+      x = integrate(x, -J, (a - amin) / J);
+      x.acceleration = amin;
+      return integrate(integrate(x, 0.0, hold), J, -amin / J);
+    };
+    const State from_rest = descent(0.0);
+    ASSERT_NEAR(from_rest.velocity, vf, 1e-9 * (1.0 - vf));
+    // Accelerations from which the descent still needs its first -J arc: a²/(2J) <= |vf|.
+    const double a_lowest = std::max(amin, -std::sqrt(-2.0 * J * vf));
+    for (int k = 1; k <= 20; ++k) {
+      const double a = a_lowest * k / 20.0;
+      const State e = descent(a);
+      ASSERT_NEAR(e.velocity, vf, 1e-9 * (1.0 - vf + a * a / J)) << "trial " << trial;
+      ++checked;
+      EXPECT_GE(e.position, from_rest.position - 1e-12 * std::abs(from_rest.position))
+          << "trial " << trial << " J " << J << " amin " << amin << " vf " << vf << " a " << a;
+    }
+  }
+  EXPECT_GT(plateaus, checked / 10);  // both shapes are covered
 }
 
 // A state cruising below its velocity limit (a synchronized DOF, seed 69 problem 79164 of the soak):
