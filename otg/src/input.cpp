@@ -18,7 +18,36 @@ Input::Input(std::size_t dofs)
       max_jerk(dofs, 1.0),
       enabled(dofs, true) {}
 
-bool validate(const Input& in, char* reason, std::size_t size) {
+namespace {
+
+// Whether `in` passes every check of validate, in one pass over the DOFs without naming a fault:
+// the common case, before the checks that name the first fault run (they accept exactly the same
+// inputs; a NaN fails every comparison here as there).
+bool plainly_valid(const Input& in) {
+  const std::size_t n = in.dofs();
+  if (n == 0 || n > kMaxDofs) return false;
+  if (in.current_velocity.size() != n || in.current_acceleration.size() != n || in.target_position.size() != n ||
+      in.target_velocity.size() != n || in.max_velocity.size() != n || in.max_acceleration.size() != n ||
+      in.max_jerk.size() != n || in.enabled.size() != n || (in.min_velocity && in.min_velocity->size() != n) ||
+      (in.min_acceleration && in.min_acceleration->size() != n))
+    return false;
+  if (in.minimum_duration && !(std::isfinite(*in.minimum_duration) && *in.minimum_duration >= 0)) return false;
+  bool ok = true;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double vmax = in.max_velocity[i], amax = in.max_acceleration[i], jerk = in.max_jerk[i];
+    const double vmin = in.min_velocity_of(i), amin = in.min_acceleration_of(i), vt = in.target_velocity[i];
+    const bool target_velocity_ok = ((vt <= vmax) & (vt >= vmin)) || !in.enabled[i];
+    // Non-short-circuit: few branches per DOF.
+    ok &= std::isfinite(in.current_position[i]) & std::isfinite(in.current_velocity[i]) &
+          std::isfinite(in.current_acceleration[i]) & std::isfinite(in.target_position[i]) & std::isfinite(vt) &
+          std::isfinite(vmax) & std::isfinite(amax) & std::isfinite(jerk) & (vmax > 0) & (amax > 0) & (jerk > 0) &
+          (vmin < 0) & std::isfinite(vmin) & (amin < 0) & std::isfinite(amin) & target_velocity_ok;
+  }
+  return ok;
+}
+
+// validate's checks in the order that names the first fault (the rare path, kept out of line).
+[[gnu::cold, gnu::noinline]] bool validate_naming_the_fault(const Input& in, char* reason, std::size_t size) {
   // Writes the reason and reports failure; snprintf into the caller's buffer allocates nothing.
   auto fail = [&](const char* fmt, auto... args) {
     if (reason && size > 0) std::snprintf(reason, size, fmt, args...);
@@ -77,6 +106,12 @@ bool validate(const Input& in, char* reason, std::size_t size) {
     return fail("minimum_duration must be >= 0 and finite, got %g", *in.minimum_duration);
   }
   return true;
+}
+
+}  // namespace
+
+bool validate(const Input& in, char* reason, std::size_t size) {
+  return plainly_valid(in) || validate_naming_the_fault(in, reason, size);
 }
 
 std::string validate(const Input& in) {

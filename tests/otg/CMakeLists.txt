@@ -33,6 +33,10 @@ set_tests_properties(otg_reference_long PROPERTIES LABELS long
 reflexplan_otg_test(otg_property_test property_test.cpp)
 gtest_discover_tests(otg_property_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 
+# Input validation: every drawn problem accepted, every single fault rejected and named.
+reflexplan_otg_test(otg_input_test input_test.cpp)
+gtest_discover_tests(otg_input_test DISCOVERY_TIMEOUT 60)
+
 # The internal polynomial tools of the closed-form Step 1 (otg/src/polynomial.hpp).
 reflexplan_otg_test(otg_polynomial_test polynomial_test.cpp)
 target_include_directories(otg_polynomial_test PRIVATE ${CMAKE_SOURCE_DIR}/otg/src)
