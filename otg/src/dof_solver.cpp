@@ -1120,16 +1120,18 @@ double bracketed_root(GSlope&& g_slope, double a, double b, double fa, double fb
 int none_root_on_chain(const NoneEndPosition& none_end, double a0, double u_lo, double near, double exact,
                        double& root) {
   const double C = none_end.C;
-  auto g = [&](double u, double branch) {
-    const NoneEndPosition::Parts e = none_end.at(u);
-    return e.A + branch * std::sqrt(std::max(0.0, e.q)) * e.B;
-  };
-  // g and its slope in u: A' = -(2·vf/J + 3u²/J²), B' = 2u/J², sqrt(q)' = u/sqrt(q).
+  // The residual A + a1·B on the branch a1 = branch·sqrt(q), and its slope in u: A' = -(2·vf/J + 3u²/J²),
+  // B' = 2u/J², sqrt(q)' = u/sqrt(q). (g below gives the residual alone: taken from g_slope, the slope
+  // stays computed, 1 % of all instructions at 7 DOF.)
   auto g_slope = [&](double u, double branch) {
     const NoneEndPosition::Parts e = none_end.at(u);
     const double root_q = std::sqrt(std::max(0.0, e.q)), u_iJ2 = u * none_end.iJ2;
     const double slope = -(none_end.two_vf_iJ + 3.0 * u * u_iJ2) + branch * (u / root_q * e.B + root_q * 2.0 * u_iJ2);
     return std::pair<double, double>{e.A + branch * root_q * e.B, slope};
+  };
+  auto g = [&](double u, double branch) {
+    const NoneEndPosition::Parts e = none_end.at(u);
+    return e.A + branch * std::sqrt(std::max(0.0, e.q)) * e.B;
   };
   const double a_start = std::max(a0, 0.0);  // where the branch a1 >= 0 begins
   const double u_turn = -std::sqrt(std::max(0.0, a_start * a_start + C));
@@ -1294,7 +1296,7 @@ class DirectionBound {
     double ahead = d * p_change_;  // where every member ends, less `backward` and the margin
     double backward = 0.0;
     if (vf < 0.0) {
-      const double v_natural = v0 + a0 * std::abs(a0) / (2.0 * m.jerk);
+      const double v_natural = natural_velocity(v0, a0, a0 * a0 / m.jerk);
       if (v0 >= 0.0 && v_natural >= 0.0) {
         backward = -apply(State{0.0, 0.0, 0.0}, velocity_change(0.0, 0.0, vf, m)).position;
         ahead = std::max(ahead, d * s_.position);
@@ -1320,7 +1322,7 @@ class DirectionBound {
     const double vf = d * vf_, v0 = d * s_.velocity, a0 = d * s_.acceleration, J = m.jerk;
     if (direction_has_one_member(v0, a0, vf, J)) return true;
     if (!(a0 >= 0.0)) return false;
-    const double v_lowest = std::max(v0 + a0 * a0 / (2.0 * J), vf);
+    const double v_lowest = std::max(natural_velocity(v0, a0, a0 * a0 / J), vf);
     const State top = apply(State{d * s_.position, v0, a0}, velocity_change(v0, a0, v_lowest, m));
     const double e_lowest = apply(State{top.position, v_lowest, 0.0}, velocity_change(v_lowest, 0.0, vf, m)).position;
     return d * pf_ > e_lowest + margin(v0, a0, vf, m);
