@@ -408,6 +408,25 @@ TEST(OtgClosedForms, DirectionBoundNeverExcludesAMember) {
   EXPECT_GT(excluded_targets, members / 4);  // the bound does exclude far targets behind
 }
 
+// The time-optimal descent from x (acceleration a1 >= amin) -J first down to (vf, 0): -J to u, or
+// to amin and a plateau there, then +J to zero, into `end` (and whether it has the plateau); false
+// when there is no such descent.
+bool descend_to(State x, double vf, double J, double amin, State& end, bool* plateau = nullptr) {
+  const double a1 = x.acceleration, u2 = 0.5 * a1 * a1 - J * (vf - x.velocity);
+  if (u2 < 0.0 || (a1 < 0.0 && u2 < a1 * a1)) return false;
+  const double u = -std::sqrt(u2);
+  if (plateau) *plateau = u < amin;
+  if (u >= amin) {
+    end = integrate(integrate(x, -J, (a1 - u) / J), J, -u / J);
+    return true;
+  }
+  const double hold = (vf - x.velocity - (a1 * a1 - 2.0 * amin * amin) / (2.0 * J)) / amin;
+  x = integrate(x, -J, (a1 - amin) / J);
+  x.acceleration = amin;
+  end = integrate(integrate(x, 0.0, hold), J, -amin / J);
+  return true;
+}
+
 // Where direction_has_one_member holds, Step 1 stops at the first member it finds in a direction.
 // The direction's chain of members (first arc +J in its coordinates) is built here from its arcs:
 // the peak a1 rising from a0 to amax, then the plateau at amax growing, each followed by the
@@ -431,21 +450,7 @@ TEST(OtgClosedForms, ChainsEndInOrderWhereTheDirectionHasOneMember) {
       const double J = m.l.jerk, amax = m.l.amax, amin = m.l.amin, vmax = m.l.vmax;
       const State& sm = m.s;
       const double vfm = m.vf;
-      // From x (acceleration a1 >= amin) -J first down to (vfm, 0); false when no such descent.
-      auto descend = [&](State x, State& end) {
-        const double a1 = x.acceleration, u2 = 0.5 * a1 * a1 - J * (vfm - x.velocity);
-        if (u2 < 0.0 || (a1 < 0.0 && u2 < a1 * a1)) return false;
-        const double u = -std::sqrt(u2);
-        if (u >= amin) {
-          end = integrate(integrate(x, -J, (a1 - u) / J), J, -u / J);
-          return true;
-        }
-        const double hold = (vfm - x.velocity - (a1 * a1 - 2.0 * amin * amin) / (2.0 * J)) / amin;
-        x = integrate(x, -J, (a1 - amin) / J);
-        x.acceleration = amin;
-        end = integrate(integrate(x, 0.0, hold), J, -amin / J);
-        return true;
-      };
+      auto descend = [&](const State& x, State& end) { return descend_to(x, vfm, J, amin, end); };
       std::vector<double> ends;
       auto peak_velocity = [&](const State& x) { return x.velocity + x.acceleration * x.acceleration / (2.0 * J); };
       State e, boundary = sm;
@@ -540,22 +545,19 @@ TEST(OtgClosedForms, DescentFromZeroAccelerationRunsBackFarthest) {
   long plateaus = 0, checked = 0;
   for (int trial = 0; trial < 20000; ++trial) {
     const double J = limit(), amin = -limit(), vf = -limit();
-    // From (0, a) -J to u (or to amin and a plateau there), +J to zero, ending at vf.
+    // From (0, a): all of them have the descent (below).
     auto descent = [&](double a) {
-      State x{0.0, 0.0, a};
-      const double u2 = 0.5 * a * a - J * vf;
-      const double u = -std::sqrt(u2);
-      if (u >= amin) return integrate(integrate(x, -J, (a - u) / J), J, -u / J);
-      ++plateaus;
-      const double hold = (vf - (a * a - 2.0 * amin * amin) / (2.0 * J)) / amin;
-      x = integrate(x, -J, (a - amin) / J);
-      x.acceleration = amin;
-      return integrate(integrate(x, 0.0, hold), J, -amin / J);
+      State end;
+      bool plateau = false;
+      EXPECT_TRUE(descend_to(State{0.0, 0.0, a}, vf, J, amin, end, &plateau)) << "a " << a;
+      plateaus += plateau;
+      return end;
     };
     const State from_rest = descent(0.0);
     ASSERT_NEAR(from_rest.velocity, vf, 1e-9 * (1.0 - vf));
-    // Accelerations from which the descent still needs its first -J arc: a²/(2J) <= |vf|.
-    const double a_lowest = std::max(amin, -std::sqrt(-2.0 * J * vf));
+    // Accelerations from which the descent still needs its first -J arc: a²/(2J) <= |vf| (the last
+    // 1e-12 of it left out, where rounding may leave that arc a negative duration).
+    const double a_lowest = std::max(amin, -std::sqrt(-2.0 * J * vf) * (1.0 - 1e-12));
     for (int k = 1; k <= 20; ++k) {
       const double a = a_lowest * k / 20.0;
       const State e = descent(a);
