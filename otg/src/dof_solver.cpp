@@ -350,9 +350,69 @@ bool interior_velocity_extremum(const State& s, const Segment& seg, double& v) {
   return true;
 }
 
+// The scales a segment's stored end state is compared with, since rounding accumulates along a
+// profile: the largest acceleration, velocity and position magnitudes passed so far (at least 1),
+// and the time elapsed (s) to the end of the segment.
+struct RoundingScales {
+  double a = 1.0, v = 1.0, p = 1.0;
+  double elapsed = 0.0;
+
+  // Takes in the segment `seg` from `s`, which integrates to `e`.
+  void add(const State& s, const Segment& seg, const State& e) {
+    const double t = seg.duration;
+    const double amag = std::max(std::abs(s.acceleration), std::abs(e.acceleration));
+    const double vmag = std::max(std::abs(s.velocity), std::abs(e.velocity));
+    const double jt = std::abs(seg.jerk) * t;
+    a = std::max(std::max(a, amag), jt);
+    v = std::max(std::max(v, vmag), std::max(amag * t, jt * t));
+    p = std::max(std::max(std::max(p, std::abs(s.position)), std::abs(e.position)), std::max(vmag * t, amag * t * t));
+    elapsed += t;
+  }
+  // Whether the stored end `stored` of a segment that integrates to `e` only corrects rounding. An
+  // acceleration reached by an arc is known only to the rounding of the accelerations the arc passed
+  // (eps·a): held until here, that moves the velocity by up to eps·a·elapsed, which no choice of
+  // durations avoids (a plateau of 3e-6 m/s² reached from -7.8 m/s² and held for 1.4e5 s:
+  // 9e-11 m/s). A hold's own scale has no jerk in it: with the jerk limit's J·t, an acceleration
+  // error of 1e-7 m/s² passed after a hold of 1.5e8 s.
+  bool admits(const State& e, const State& stored) const {
+    const double v_error = std::abs(e.velocity - stored.velocity);
+    return !(std::abs(e.acceleration - stored.acceleration) > 1e-12 * a ||
+             (v_error > 1e-11 * v && v_error > 1e-11 * v + 8.0 * kEps * a * elapsed) ||
+             std::abs(e.position - stored.position) > 1e-11 * p);
+  }
+};
+
+// The scales through segment `last` of `p`, from its start.
+RoundingScales rounding_scales(const Profile& p, std::size_t last) {
+  RoundingScales scales;
+  for (std::size_t k = 0; k <= last; ++k) {
+    const State& s = k ? p.ends[k - 1] : p.start;
+    scales.add(s, p.segments[k], integrate(s, p.segments[k].jerk, p.segments[k].duration));
+  }
+  return scales;
+}
+
+// Whether the end position of `p` is on `position`: within 1e-8 of the largest position magnitude
+// along the profile (what doubles resolve), and no more than rounding of the profile's own scale
+// (its span), so that a near miss of a tiny motion is not taken for a solution. The 1e-12·magnitude
+// term admits what a start state carries from a longer motion before it (a short remainder cannot
+// correct the rounding of its past). And never beyond the 1e-8 of the target itself plus
+// the rounding of the magnitudes passed: a long motion's span (1e-11 of 5e5 m) would otherwise admit
+// a member 2e-6 off.
+bool ends_on(double miss, double position, double magnitude, double span) {
+  return !(miss > 1e-8 * std::max(1.0, magnitude) || miss > 1e-11 * span + 1e-12 * magnitude + 1e-300 ||
+           miss > target_accuracy(position, magnitude, span));
+}
+
 // True when `p` (already in original coordinates) stays within the limits from its first segment on
 // and ends at the target. Segment durations must be finite and non-negative.
 // With `on_target` given, the end position is not a condition of the result but reported there.
+//
+// Stored end states may only correct rounding of the integrated ones, relative to the scales the
+// motion has had so far (RoundingScales), and the end position is judged by the magnitudes and the
+// span the profile passes (ends_on). Every tolerance grows with those scales, so each is first
+// checked at its smallest (unit scales, the start's and target's magnitude, no span): most profiles
+// pass there, and the scales are only computed for one that does not.
 bool valid_profile(const Profile& p, const Target& target, const DofLimits& l, bool* on_target = nullptr) {
   const double vtol_hi = limit_tolerance(l.vmax), vtol_lo = limit_tolerance(l.vmin);
   const double atol_hi = limit_tolerance(l.amax), atol_lo = limit_tolerance(l.amin);
@@ -360,11 +420,6 @@ bool valid_profile(const Profile& p, const Target& target, const DofLimits& l, b
   // back inside (the brake stops early so as not to overshoot the opposite limit). Until it is
   // inside, the velocity must only move towards the limits.
   State s = p.start;
-  // The largest position magnitude along the profile: the scale of its rounding errors.
-  double magnitude = std::max(std::abs(s.position), std::abs(target.position));
-  double span = 0.0;  // the scale of the displacement itself
-  double a_scale = 1.0, v_scale = 1.0, p_scale = 1.0;
-  double elapsed = 0.0;  // s, to the end of the segment checked
   bool returning = s.velocity > l.vmax + vtol_hi || s.velocity < l.vmin - vtol_lo;
   double worst = s.velocity;
   auto velocity_ok = [&](double v) {
@@ -380,6 +435,9 @@ bool valid_profile(const Profile& p, const Target& target, const DofLimits& l, b
   };
   if (s.acceleration > l.amax + atol_hi || s.acceleration < l.amin - atol_lo) return false;
   const double jerk_most = l.jerk * (1.0 + 1e-12);
+  constexpr RoundingScales kUnitScales;
+  RoundingScales scales;  // the profile's own, once a stored end is beyond rounding at unit scales
+  bool scaled = false;
   for (std::size_t k = 0; k < p.count; ++k) {
     const Segment& seg = p.segments[k];
     if (!(seg.duration >= 0.0) || !std::isfinite(seg.duration)) return false;
@@ -387,49 +445,41 @@ bool valid_profile(const Profile& p, const Target& target, const DofLimits& l, b
     // Velocity extremum inside the segment, where the acceleration crosses zero.
     double v_extremum;
     if (interior_velocity_extremum(s, seg, v_extremum) && !velocity_ok(v_extremum)) return false;
-    // Stored end states may only correct rounding of the integrated ones, relative to the scale the
-    // motion has had so far (rounding accumulates along the profile).
     const State e = integrate(s, seg.jerk, seg.duration);
     const State& stored = p.ends[k];
-    const double t = seg.duration;
-    const double amag = std::max(std::abs(s.acceleration), std::abs(e.acceleration));
-    const double vmag = std::max(std::abs(s.velocity), std::abs(e.velocity));
-    const double jt = std::abs(seg.jerk) * t;
-    a_scale = std::max(std::max(a_scale, amag), jt);
-    v_scale = std::max(std::max(v_scale, vmag), std::max(amag * t, jt * t));
-    p_scale = std::max(std::max(std::max(p_scale, std::abs(s.position)), std::abs(e.position)),
-                       std::max(vmag * t, amag * t * t));
-    // An acceleration reached by an arc is known only to the rounding of the accelerations the arc
-    // passed (eps·a_scale): held until here, that moves the velocity by up to eps·a_scale·elapsed,
-    // which no choice of durations avoids (a plateau of 3e-6 m/s² reached from -7.8 m/s² and held
-    // for 1.4e5 s: 9e-11 m/s). A hold's own scale has no jerk in it: with the jerk limit's J·t, an
-    // acceleration error of 1e-7 m/s² passed after a hold of 1.5e8 s.
-    elapsed += t;
-    const double v_error = std::abs(e.velocity - stored.velocity);
-    if (std::abs(e.acceleration - stored.acceleration) > 1e-12 * a_scale ||
-        (v_error > 1e-11 * v_scale && v_error > 1e-11 * v_scale + 8.0 * kEps * a_scale * elapsed) ||
-        std::abs(e.position - stored.position) > 1e-11 * p_scale) {
-      return false;
+    if (scaled) {
+      scales.add(s, seg, e);
+      if (!scales.admits(e, stored)) return false;
+    } else if (!kUnitScales.admits(e, stored)) {
+      scales = rounding_scales(p, k);
+      scaled = true;
+      if (!scales.admits(e, stored)) return false;
     }
-    magnitude = std::max(magnitude, std::abs(stored.position));
-    span += vmag * t + amag * t * t;
     s = stored;
     if (!velocity_ok(s.velocity) || s.acceleration > l.amax + atol_hi || s.acceleration < l.amin - atol_lo) {
       return false;
     }
   }
-  // The end state: within 1e-8 of the largest position magnitude along the profile (what doubles
-  // resolve), and no more than rounding of the profile's own scale, so that a near miss of a tiny
-  // motion is not taken for a solution. The 1e-12·magnitude term admits what a start state carries
-  // from a longer motion before it (a short remainder cannot correct the rounding of its past).
   if (std::abs(s.acceleration) > 1e-10) return false;
   if (std::abs(s.velocity - target.velocity) > 1e-8 * std::max(1.0, std::abs(target.velocity))) return false;
   if (target.check_position || on_target) {
-    // And never beyond the 1e-8 of the target itself plus the rounding of the magnitudes
-    // passed: a long motion's span (1e-11 of 5e5 m) would otherwise admit a member 2e-6 off.
     const double miss = std::abs(s.position - target.position);
-    const bool hit = !(miss > 1e-8 * std::max(1.0, magnitude) || miss > 1e-11 * span + 1e-12 * magnitude + 1e-300 ||
-                       miss > target_accuracy(target.position, magnitude, span));
+    double magnitude = std::max(std::abs(p.start.position), std::abs(target.position));
+    bool hit = ends_on(miss, target.position, magnitude, 0.0);
+    if (!hit) {
+      // The magnitudes of the stored positions and the span of the displacement itself.
+      double span = 0.0;
+      for (std::size_t k = 0; k < p.count; ++k) {
+        const State& from = k ? p.ends[k - 1] : p.start;
+        const State e = integrate(from, p.segments[k].jerk, p.segments[k].duration);
+        const double t = p.segments[k].duration;
+        const double amag = std::max(std::abs(from.acceleration), std::abs(e.acceleration));
+        const double vmag = std::max(std::abs(from.velocity), std::abs(e.velocity));
+        magnitude = std::max(magnitude, std::abs(p.ends[k].position));
+        span += vmag * t + amag * t * t;
+      }
+      hit = ends_on(miss, target.position, magnitude, span);
+    }
     if (on_target) {
       *on_target = hit;
     } else if (!hit) {
