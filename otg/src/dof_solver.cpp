@@ -720,11 +720,16 @@ State brake(const State& s0, const DofLimits& l, Profile& p, BrakeFor what) {
   // profile, e.g. fed back from the previous cycle) must not brake because of rounding in v_zero;
   // nor one that will pass the limit by less than half the tolerance the limits are held to: its
   // profiles are valid without a brake, and a brake would make a recalculation from a state on a
-  // profile that ends on the limit (a 1.7 s remainder, 2.5e-11 beyond it) take 161 s.
+  // profile that ends on the limit (a 1.7 s remainder, 2.5e-11 beyond it) take 161 s. Nor one
+  // already beyond it by less than that, a state on such a pass: braked back onto the limit, the
+  // target its profile was about to reach can be behind every profile within the limits (a 20 µs
+  // remainder took 33,058 s). The exact brake (BrakeFor::velocity_exact) is tried when no profile
+  // from the unbraked state is valid.
   const double rounding = 1e-12 * (std::abs(v) + a * a / (2.0 * J));
   const double slack = what == BrakeFor::velocity ? 0.5 : 0.0;
-  const bool over = v > l.vmax || (a > 0 && v_zero > l.vmax + std::max(rounding, slack * limit_tolerance(l.vmax)));
-  const bool under = v < l.vmin || (a < 0 && v_zero < l.vmin - std::max(rounding, slack * limit_tolerance(l.vmin)));
+  const double beyond_hi = slack * limit_tolerance(l.vmax), beyond_lo = slack * limit_tolerance(l.vmin);
+  const bool over = v > l.vmax + beyond_hi || (a > 0 && v_zero > l.vmax + std::max(rounding, beyond_hi));
+  const bool under = v < l.vmin - beyond_lo || (a < 0 && v_zero < l.vmin - std::max(rounding, beyond_lo));
   // When both hold (above vmax but heading below vmin), the downward violation is the one to fight:
   // the velocity comes back below vmax by itself.
   if (under && (a < 0 || !over)) return velocity_brake(s0, -1.0);

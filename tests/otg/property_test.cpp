@@ -313,6 +313,37 @@ TEST(OtgProperty, ReversalFromAStateHeadingJustBeyondTheVelocityLimitIsSolved) {
   }
 }
 
+// Found by the soak, seed 233 problem 89495 (session 13; failed before the fix): a DOF at -vmax
+// heading beyond it (a = -1.4e-3 m/s²) passes it by 8e-9 m/s, less than half the limit's tolerance,
+// so its 69 µs profile to a target velocity of -vmax is taken without a brake and dips below the
+// limit on the way. From a state on that dip, 3.7e-9 m/s beyond the limit and heading back, the
+// brake fought the velocity itself (only its zero-acceleration velocity had the slack): back on the
+// limit 4.5 µs later, the target was behind every profile within the limits, and the recalculation
+// took 33,058 s instead of the 20 µs left. The velocity itself now has the same slack.
+TEST(OtgProperty, StateOnADipJustBeyondTheVelocityLimitContinuesItsProfile) {
+  expect_soak_problems_pass({{233, 89495}});
+  const Solved r = solve_line(
+      R"({"dofs":1,"current_position":[-2.9318047461485204],"current_velocity":[-91.43234987617393],"current_acceleration":[-0.0013636343437871245],"target_position":[-2.938094848682169],"target_velocity":[-91.43234987617393],"max_velocity":[91.43234987617393],"max_acceleration":[0.011063262471951737],"max_jerk":[54.21282416311089]})");
+  ASSERT_TRUE(r.ok);
+  const double vmax = 91.43234987617393, t = 4.8753241052013818e-05;
+  ASSERT_LT(r.trajectory.duration, 1e-4);
+  double p, v, a;
+  r.trajectory.at_time(t, &p, &v, &a);
+  // On the dip, heading back inside, within half the tolerance.
+  ASSERT_LT(v, -vmax);
+  ASSERT_GT(v, -vmax - 0.5e-9 * vmax);
+  ASSERT_GT(a, 0.0);
+  otg::Input from = r.input;
+  from.current_position = {p};
+  from.current_velocity = {v};
+  from.current_acceleration = {a};
+  otg::Trajectory rest(1);
+  std::string reason;
+  ASSERT_FALSE(otg::is_error(otg::calculate(from, rest, &reason))) << reason;
+  EXPECT_NEAR(rest.duration, r.trajectory.duration - t, 1e-9);
+  EXPECT_EQ(scenarios::check_trajectory(from, rest), "");
+}
+
 // More found by the soak (all failed before the fixes, the first at the start of session 5 already):
 // - seed 15 problem 195944: a brake from 13.8 m/s² ended 1.2e-15 off amax; the plateau after it,
 //   5,400 s long, turned that into 6.5e-12 m/s, and a recalculation 399 s before the end, holding
