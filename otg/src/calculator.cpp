@@ -197,8 +197,10 @@ bool phase_synchronize(const Input& in, Trajectory& traj, bool& nothing_moves) {
     }
     // The DOFs start on the line only to the collinearity tolerance, and each DOF's profile
     // integrates from its own state: over a long motion a start velocity 1e-12 off the line would
-    // miss the target by 1e-12·T. The line is taken only where that stays rounding: of the target,
-    // or of the positions the DOF passes (a state fed back 2e5 m out on a line to a target at 4 m
+    // miss the target by 1e-12·T. The line is taken only where that stays rounding: of the target
+    // (with the velocity interface, which has none, of the positions passed: a DOF creeping 2.6e-14
+    // m/s² off the line over 1,090 s left its stored states 1.6e-8 m from its own segments), or of
+    // the positions the DOF passes (a state fed back 2e5 m out on a line to a target at 4 m
     // carries 1e-14 m/s of rounding, 2e-10 m over the 15,600 s left; taking time synchronization
     // from there instead broke the synchronization instant by 0.1 s). Nor beyond what the segments
     // themselves resolve: an acceleration they reach is known to eps·a, and held over T it moves the
@@ -215,9 +217,9 @@ bool phase_synchronize(const Input& in, Trajectory& traj, bool& nothing_moves) {
       const double resolved_p = 2.0 * kEps * std::abs(dir[i]) * (v_peak * T + 0.5 * a_peak * T * T);
       if (miss_v > 1e-10 * std::max(1.0, std::abs(in.target_velocity[i])) + resolved_v) return false;
       const double passed = std::max(std::abs(in.current_position[i]), std::abs(dir[i]) * magnitude);
-      if (!velocity_interface &&
-          miss_p > 1e-10 * std::max(1.0, std::abs(in.target_position[i])) + 8.0 * kEps * passed + resolved_p)
-        return false;
+      // The velocity interface has no target position; its positions are still the segments'.
+      const double position_scale = velocity_interface ? passed : std::abs(in.target_position[i]);
+      if (miss_p > 1e-10 * std::max(1.0, position_scale) + 8.0 * kEps * passed + resolved_p) return false;
     }
   }
   traj.duration = line_profile.duration();

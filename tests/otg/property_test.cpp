@@ -399,6 +399,17 @@ TEST(OtgProperty, SoakProblemWithAVelocityLineFedBackOffTheLinePasses) {
   expect_soak_problems_pass({{206, 161008}});
 }
 
+// Found by the soak, seed 259 problem 161801 (session 13; failed before the fix): phase
+// synchronization with the velocity interface, first refused (a Variant B start). From the state
+// at 504 s the DOFs were collinear to 1e-12, and the line was taken: a DOF creeping at 3e-8 m/s²
+// started on it 2.6e-14 m/s² off its own acceleration, and over the 1,090 s left its stored states
+// drifted 1.6e-8 m from its own segments integrated alone. The line's creep is now bounded in
+// position for the velocity interface too, by the positions passed (it has no target position),
+// and time synchronization is taken, as from the start.
+TEST(OtgProperty, SoakProblemWithACreepingVelocityLinePasses) {
+  expect_soak_problems_pass({{259, 161801}});
+}
+
 // Motions of a few 1e-11 m, or less, at positions of metres (found by the soak, seeds 41, 52, 62):
 // the end position as a function of the duration touches the target (a double root), and the
 // rounding of the positions splits the touching point into two solutions 3e-3 of the duration
