@@ -350,6 +350,14 @@ bool interior_velocity_extremum(const State& s, const Segment& seg, double& v) {
   return true;
 }
 
+// The largest acceleration and velocity magnitudes at a segment's ends, from `s` to `e`.
+struct EndMagnitudes {
+  double a, v;
+  EndMagnitudes(const State& s, const State& e)
+      : a(std::max(std::abs(s.acceleration), std::abs(e.acceleration))),
+        v(std::max(std::abs(s.velocity), std::abs(e.velocity))) {}
+};
+
 // The scales a segment's stored end state is compared with, since rounding accumulates along a
 // profile: the largest acceleration, velocity and position magnitudes passed so far (at least 1),
 // and the time elapsed (s) to the end of the segment.
@@ -360,8 +368,7 @@ struct RoundingScales {
   // Takes in the segment `seg` from `s`, which integrates to `e`.
   void add(const State& s, const Segment& seg, const State& e) {
     const double t = seg.duration;
-    const double amag = std::max(std::abs(s.acceleration), std::abs(e.acceleration));
-    const double vmag = std::max(std::abs(s.velocity), std::abs(e.velocity));
+    const auto [amag, vmag] = EndMagnitudes(s, e);
     const double jt = std::abs(seg.jerk) * t;
     a = std::max(std::max(a, amag), jt);
     v = std::max(std::max(v, vmag), std::max(amag * t, jt * t));
@@ -473,8 +480,7 @@ bool valid_profile(const Profile& p, const Target& target, const DofLimits& l, b
         const State& from = k ? p.ends[k - 1] : p.start;
         const State e = integrate(from, p.segments[k].jerk, p.segments[k].duration);
         const double t = p.segments[k].duration;
-        const double amag = std::max(std::abs(from.acceleration), std::abs(e.acceleration));
-        const double vmag = std::max(std::abs(from.velocity), std::abs(e.velocity));
+        const auto [amag, vmag] = EndMagnitudes(from, e);
         magnitude = std::max(magnitude, std::abs(p.ends[k].position));
         span += vmag * t + amag * t * t;
       }
