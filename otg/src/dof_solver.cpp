@@ -2444,9 +2444,23 @@ bool fixed_time_velocity(const State& start, double vf, const DofLimits& l, doub
     if (!valid_profile(m, target, {INFINITY, -INFINITY, l.amax, l.amin, l.jerk})) continue;
     if (best < 0 || std::abs(roots[r]) < std::abs(roots[best])) best = r;
   }
-  if (best < 0) return false;
+  if (best >= 0) {
+    profile = prefix;
+    build(roots[best], &profile);
+    return true;
+  }
+  // A start whose time-optimal change snaps to the single arc that brings a to zero (the target
+  // velocity is that arc's end to rounding) needs the plateau's gain ap·t2 to cancel that rounding,
+  // which a plateau of a few ulps cannot: two DOFs on their last arcs of one synchronized motion,
+  // fed back 5,389 s in, had minima 1.3e-12 s apart, and the slower one's duration had no root.
+  // The arc, then a cruise at the target velocity, is that member to rounding.
+  if (!snaps_to_single_arc(s.velocity, s.acceleration, vf, l, true)) return false;
+  Profile m;
+  m.reset(s);
+  if (std::isnan(build(0.0, &m))) return false;
+  if (!valid_profile(m, {0.0, vf, false}, {INFINITY, -INFINITY, l.amax, l.amin, l.jerk})) return false;
   profile = prefix;
-  build(roots[best], &profile);
+  build(0.0, &profile);
   return true;
 }
 

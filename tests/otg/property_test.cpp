@@ -10,7 +10,9 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <initializer_list>
+#include <limits>
 #include <string>
 #include <utility>
 #include <vector>
@@ -408,6 +410,41 @@ TEST(OtgProperty, SoakProblemWithAVelocityLineFedBackOffTheLinePasses) {
 // and time synchronization is taken, as from the start.
 TEST(OtgProperty, SoakProblemWithACreepingVelocityLinePasses) {
   expect_soak_problems_pass({{259, 161801}});
+}
+
+// Two DOFs of the velocity interface on the last arcs of one time-synchronized motion, fed back
+// thousands of seconds in (found by the soak, seeds 315 and 391): their minima are 2e-12 of the
+// remainder apart, and the slower one sets the synchronized duration. The faster one's target is
+// its arc's end to rounding, and a plateau of a few ulps cannot cancel that rounding: no member of
+// the fixed-duration family had a root. Its arc, then a cruise at the target, is taken.
+TEST(OtgProperty, VelocityInterfaceDofsOnTheirLastArcsSynchronize) {
+  expect_soak_problems_pass({{315, 152741}, {391, 392}});
+  const double a0 = -0.014655108913872561, jerk = 0.025669582753692743, vt = 1.5571028985951738;
+  for (const double apart : {1e-13, 1.3e-12, 4e-12, 1e-10}) {
+    for (int ulps = -4; ulps <= 4; ++ulps) {
+      otg::Input in(2);
+      in.control_interface = otg::ControlInterface::velocity;
+      in.synchronization = otg::Synchronization::time;
+      for (std::size_t i = 0; i < 2; ++i) {
+        const double a = i == 0 ? a0 : a0 * (1.0 + apart);
+        in.current_acceleration[i] = a;
+        in.target_velocity[i] = vt;
+        in.max_velocity[i] = 3.0;
+        in.max_acceleration[i] = 7.0;
+        in.max_jerk[i] = jerk;
+        in.current_velocity[i] = vt + a * a / (2.0 * jerk);  // the arc that brings a to zero ends at vt
+      }
+      in.current_velocity[0] += ulps * std::numeric_limits<double>::epsilon() * vt;
+      otg::Trajectory t(2);
+      std::string reason;
+      char label[64];
+      std::snprintf(label, sizeof label, "minima %g apart, start %d ulps off the arc", apart, ulps);
+      const std::string line = scenarios::failure_line(in, label);
+      ASSERT_FALSE(otg::is_error(otg::calculate(in, t, &reason))) << reason << "\n" << line;
+      EXPECT_NEAR(t.duration, std::abs(in.current_acceleration[1]) / jerk, 1e-15) << line;
+      EXPECT_EQ(scenarios::check_trajectory(in, t), "") << line;
+    }
+  }
 }
 
 // Motions of a few 1e-11 m, or less, at positions of metres (found by the soak, seeds 41, 52, 62):
