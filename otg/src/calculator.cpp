@@ -42,6 +42,29 @@ bool safe_state(double v, double a, const DofLimits& l, bool velocity_interface)
   return v <= l.vmax + vt && v >= l.vmin - vt && v_zero <= l.vmax + vt && v_zero >= l.vmin - vt;
 }
 
+// Whether a duration `t` strictly inside the blocked interval `iv` of a DOF whose time-optimal
+// profile `fastest` goes to `target_position` may still be reachable, so that a direct Step 2
+// attempt decides (a valid profile of the duration proves it is not blocked):
+//
+// An interval that begins at the DOF's own minimum comes from the rule that an even number of
+// Step 1 solutions means an isolated fastest one; it can also mean a solution Step 1 missed near
+// the minimum (e.g. a state on the last arc of a profile, whose minimum is known only to the
+// square root of its rounding). Just past its begin (a duration known only to the square root of
+// rounding next to a double root) the DOF may reach `t` on the member that begins it. And an
+// interval narrower than what the rounding of the positions resolves may be a touching double root
+// split in two: a double root of the end position in the duration, f ≈ c·(T - T*)², is split by
+// the rounding δ of the positions into two roots sqrt(δ/c) apart; relative to T that is about the
+// square root of δ over the motion's own extent (a 5e-11 m motion at 2.5 m: a spurious interval of
+// 3e-3 of its duration, inside which a valid profile exists).
+bool worth_probing(const Interval& iv, double t, const Profile& fastest, double target_position) {
+  if (std::abs(iv.begin - fastest.duration()) <= 1e-12 * std::max(1.0, t)) return true;
+  if (t - iv.begin <= 8.0 * std::sqrt(kEps) * t) return true;
+  const double extent = std::max(std::abs(target_position - fastest.start.position), detail::motion_extent(fastest));
+  const double magnitude = std::max(std::abs(fastest.start.position), std::abs(target_position));
+  const double resolution = 8.0 * std::sqrt(kEps * (magnitude + extent) / std::max(extent, 1e-300));
+  return iv.end - iv.begin <= resolution * iv.end;
+}
+
 // Phase synchronization (seed ch. 6): when the position difference, current velocity and
 // acceleration and target velocity are collinear, all DOFs move along one straight line with one
 // profile shape. The 1-D problem along the line uses, per direction, the tightest of the DOFs'
@@ -153,13 +176,21 @@ bool phase_synchronize(const Input& in, Trajectory& traj, bool& nothing_moves) {
     BlockedIntervals blocked;
     ok = detail::time_optimal_position(s0, s_dp, s_vf, line, line_profile, blocked);
     if (ok && in.minimum_duration && *in.minimum_duration > line_profile.duration()) {
+      // As for time synchronization: a blocked duration worth probing is tried first (a state fed
+      // back 1.28 s into a 4.35 s motion has its remainder an ulp inside an interval it begins,
+      // and the interval's end was 0.39 s later).
+      const Profile fastest = line_profile;
       double t = *in.minimum_duration;
-      for (std::size_t k = 0; k < blocked.count; ++k) {
-        if (blocked.blocks(t) && t > blocked.intervals[k].begin && t < blocked.intervals[k].end) {
-          t = blocked.intervals[k].end;
+      ok = false;
+      for (std::size_t k = 0; k < blocked.count && !ok; ++k) {
+        const Interval& iv = blocked.intervals[k];
+        if (blocked.blocks(t) && t > iv.begin && t < iv.end) {
+          ok =
+              worth_probing(iv, t, fastest, s_dp) && detail::fixed_time_position(s0, s_dp, s_vf, line, t, line_profile);
+          if (!ok) t = iv.end;
         }
       }
-      ok = detail::fixed_time_position(s0, s_dp, s_vf, line, t, line_profile);
+      ok = ok || detail::fixed_time_position(s0, s_dp, s_vf, line, t, line_profile);
     }
   }
   if (!ok) return false;
@@ -276,26 +307,8 @@ Result calculate(const Input& in, Trajectory& traj, std::string* reason) {
     return Result::working;
   }
 
-  // The synchronization time: the smallest duration >= every minimum that no DOF blocks.
-  //
-  // An interval that begins at the DOF's own minimum comes from the rule that an even number of
-  // Step 1 solutions means an isolated fastest one; it can also mean a solution Step 1 missed near
-  // the minimum (e.g. a state on the last arc of a profile, whose minimum is known only to the
-  // square root of its rounding). And an interval narrower than what the rounding of the positions
-  // resolves (see unresolved) may be a touching double root split in two. There a direct Step 2
-  // attempt decides: a valid profile of the duration proves the duration is not blocked.
-  //
-  // A double root of the end position in the duration, f ≈ c·(T - T*)², is split by the rounding δ
-  // of the positions into two roots sqrt(δ/c) apart; relative to T that is about the square root
-  // of δ over the motion's own extent (a 5e-11 m motion at 2.5 m: a spurious interval of 3e-3 of
-  // its duration, inside which a valid profile exists).
-  auto unresolved = [&](std::size_t i, const Interval& iv) {
-    const Profile& p = traj.profiles[i];  // the time-optimal profile (Step 2 has not run yet)
-    const double extent = std::max(std::abs(in.target_position[i] - p.start.position), detail::motion_extent(p));
-    const double magnitude = std::max(std::abs(p.start.position), std::abs(in.target_position[i]));
-    const double resolution = 8.0 * std::sqrt(kEps * (magnitude + extent) / std::max(extent, 1e-300));
-    return iv.end - iv.begin <= resolution * iv.end;
-  };
+  // The synchronization time: the smallest duration >= every minimum that no DOF blocks, where a
+  // blocked duration worth probing (see worth_probing) is blocked only if Step 2 fails there.
   auto reachable = [&](std::size_t i, double T) {
     if (velocity_interface) return false;
     Profile probe;
@@ -308,12 +321,8 @@ Result calculate(const Input& in, Trajectory& traj, std::string* reason) {
       BlockedIntervals& b = traj.blocked_intervals[i];
       for (std::size_t k = 0; k < b.count; ++k) {
         if (b.blocks(t_sync) && t_sync > b.intervals[k].begin && t_sync < b.intervals[k].end) {
-          const bool from_minimum =
-              std::abs(b.intervals[k].begin - traj.min_durations[i]) <= 1e-12 * std::max(1.0, t_sync);
-          // Just past its begin (a duration known only to the square root of rounding next to a
-          // double root, see unresolved): the DOF may reach t_sync on the member that begins it.
-          const bool next_to_begin = t_sync - b.intervals[k].begin <= 8.0 * std::sqrt(kEps) * t_sync;
-          if ((from_minimum || next_to_begin || unresolved(i, b.intervals[k])) && reachable(i, t_sync)) {
+          // traj.profiles[i] is still the time-optimal profile (Step 2 has not run yet).
+          if (worth_probing(b.intervals[k], t_sync, traj.profiles[i], in.target_position[i]) && reachable(i, t_sync)) {
             b.intervals[k].begin = t_sync;  // reported as known: blocked, if at all, only after t_sync
             continue;
           }

@@ -447,6 +447,14 @@ TEST(OtgProperty, VelocityInterfaceDofsOnTheirLastArcsSynchronize) {
   }
 }
 
+// A phase-synchronized motion with a minimum duration (found by the soak, seed 356): a DOF turns
+// from -vmax back to its start at +vmax in 4.35 s, and from its state 1.28 s in, the remainder is the
+// member that begins a blocked interval, the reduced minimum duration an ulp inside it. Time
+// synchronization probes such a duration; the line jumped to the interval's end, 0.39 s later.
+TEST(OtgProperty, LineWithAMinimumDurationNextToABlockedIntervalsBeginPasses) {
+  expect_soak_problems_pass({{356, 57455}});
+}
+
 // Motions of a few 1e-11 m, or less, at positions of metres (found by the soak, seeds 41, 52, 62):
 // the end position as a function of the duration touches the target (a double root), and the
 // rounding of the positions splits the touching point into two solutions 3e-3 of the duration
