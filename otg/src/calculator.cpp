@@ -69,8 +69,9 @@ bool worth_probing(const Interval& iv, double t, const Profile& fastest, double 
 // acceleration and target velocity are collinear, all DOFs move along one straight line with one
 // profile shape. The 1-D problem along the line uses, per direction, the tightest of the DOFs'
 // limits scaled to the line, so no DOF's limits are broken (the seed's choice of a reference DOF
-// could break them). Returns false when the conditions do not hold.
-bool phase_synchronize(const Input& in, Trajectory& traj, bool& nothing_moves) {
+// could break them). Returns false when the conditions do not hold, and also, with `trivial_line`
+// set, where time synchronization computes the line: nothing moves, or one DOF moves alone.
+bool phase_synchronize(const Input& in, Trajectory& traj, bool& trivial_line) {
   const std::size_t n = in.dofs();
   const bool velocity_interface = in.control_interface == ControlInterface::velocity;
   // Direction: the largest of the candidate vectors.
@@ -97,7 +98,7 @@ bool phase_synchronize(const Input& in, Trajectory& traj, bool& nothing_moves) {
     }
   }
   if (which < 0 || best == 0.0) {
-    nothing_moves = true;  // a point is a straight line; time synchronization computes it
+    trivial_line = true;  // a point is a straight line; time synchronization computes it
     return false;
   }
   for (std::size_t i = 0; i < n; ++i) {
@@ -121,14 +122,6 @@ bool phase_synchronize(const Input& in, Trajectory& traj, bool& nothing_moves) {
     }
     return true;
   };
-  // A state that needs Variant B recovery is not phase-synchronized: the line's own recovery would
-  // keep some DOF outside its limits longer than its time-optimal recovery does.
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!in.enabled[i]) continue;
-    const DofLimits l = limits_of(in, i);
-    const double v = in.current_velocity[i], a = in.current_acceleration[i];
-    if (!safe_state(v, a, l, velocity_interface)) return false;
-  }
   double s_dp = 0, s_v0 = 0, s_a0 = 0, s_vf = 0;
   double position_scale = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -137,6 +130,30 @@ bool phase_synchronize(const Input& in, Trajectory& traj, bool& nothing_moves) {
   }
   if (!project(dp, s_dp, position_scale) || !project(v0, s_v0) || !project(a0, s_a0) || !project(vf, s_vf))
     return false;
+  // One DOF moving alone (the others still, to the collinearity tolerance) moves along its own
+  // axis, and its own time-optimal profile is the line's: time synchronization computes it, at the
+  // DOF's own position scale. The line, from position 0 to the displacement, held it to the
+  // displacement's scale instead, so that phase and time synchronization differed for one DOF (a
+  // state fed back 1 ms into a 1.1 ms motion at 4.9 m: its remainder, the velocity change, ends
+  // 3.7e-9 m short of the target, within the allowance for 4.9 m but not for 3.7e-9 m, and the
+  // line took 1.2 ms instead of the 75 µs left).
+  {
+    int moving = 0;
+    for (std::size_t i = 0; i < n; ++i) moving += in.enabled[i] && dir[i] != 0.0;
+    if (moving == 1) {
+      trivial_line = true;
+      return false;
+    }
+  }
+  // A state that needs Variant B recovery is not phase-synchronized (where more than one DOF
+  // moves): the line's own recovery would keep some DOF outside its limits longer than its
+  // time-optimal recovery does.
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!in.enabled[i]) continue;
+    const DofLimits l = limits_of(in, i);
+    const double v = in.current_velocity[i], a = in.current_acceleration[i];
+    if (!safe_state(v, a, l, velocity_interface)) return false;
+  }
 
   DofLimits line{INFINITY, -INFINITY, INFINITY, -INFINITY, INFINITY};
   for (std::size_t i = 0; i < n; ++i) {
@@ -333,9 +350,9 @@ Result calculate(const Input& in, Trajectory& traj, std::string* reason) {
     }
   }
 
-  bool nothing_moves = false;
+  bool trivial_line = false;
   traj.phase_synchronized = false;
-  if (in.synchronization == Synchronization::phase && phase_synchronize(in, traj, nothing_moves)) {
+  if (in.synchronization == Synchronization::phase && phase_synchronize(in, traj, trivial_line)) {
     traj.phase_synchronized = true;
     for (std::size_t i = 0; i < n; ++i) {
       if (!in.enabled[i]) hold_acceleration(state_of(in, i), traj.duration, traj.profiles[i]);
@@ -344,7 +361,7 @@ Result calculate(const Input& in, Trajectory& traj, std::string* reason) {
   }
 
   // Step 2: every DOF that is faster than t_sync is slowed down to reach its target exactly then.
-  traj.phase_synchronized = in.synchronization == Synchronization::phase && nothing_moves;
+  traj.phase_synchronized = in.synchronization == Synchronization::phase && trivial_line;
   traj.duration = t_sync;
   for (std::size_t i = 0; i < n; ++i) {
     const State s = state_of(in, i);

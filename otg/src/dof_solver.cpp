@@ -1723,19 +1723,29 @@ void step1_candidates(const Prefix& prefix, const State& s, double pf, double vf
 // velocity change alone, so it is a candidate when it ends within the rounding a past motion
 // leaves: the velocity as the velocity interface's snap, the position to 1e-9 of the target (the
 // issue allows 1e-8) plus the rounding of the positions the change passes.
-void add_final_velocity_change(const Prefix& prefix, const State& s, double pf, double vf, const DofLimits& l,
-                               const ChangeToTarget& to_target, Candidates& found) {
+//
+// A change that misses by more than its own rounding (and 1e-12 of the target) and by more than
+// 1e-3 of its own motion may be a near miss instead: a tiny motion that only comes close to the
+// target (a state 0.85 ms into a 2 ms motion at 3.7 m whose velocity change moves 2.6e-9 m and ends
+// 3.1e-9 m short; the exact remainder took 1.13 ms, the change 0.89 ms). What a past leaves is
+// rounding of the motion that led there, small against a remainder's own motion except at its end.
+enum class ChangeFit { refused, on_target, near_miss };
+
+// Builds the velocity change into `m` (from `s`) and judges it as above.
+ChangeFit final_velocity_change(const State& s, double pf, double vf, const DofLimits& l,
+                                const ChangeToTarget& to_target, Profile& m) {
   const VelocityChange& change = to_target.past;
   const State& e = to_target.past_end;
   const double T = change.duration();
   const double rounding =
       4.0 * kEps * (std::abs(s.position) + std::abs(s.velocity) * T + std::abs(s.acceleration) * T * T + std::abs(pf));
   const double miss = std::abs(e.position - pf), target_scale = std::max(1.0, std::abs(pf));
-  if (!(miss <= 1e-8 * target_scale)) return;  // never beyond the issue's accuracy
+  if (!(miss <= 1e-8 * target_scale)) return ChangeFit::refused;  // never beyond the issue's accuracy
   // Past rounding: 1e-9 of the target, the same all along a trajectory. Tighter allowances, or ones
   // bounded by the change's own motion, each broke a recalculation (docs/otg.md, Known limits).
   const double past = 1e-9 * target_scale;
-  if (!(miss <= past + rounding)) {
+  double own = rounding;  // what the state's own rounding explains
+  if (miss > rounding) {
     // The change's end position hangs on the square root of the velocity difference (the duration
     // of its arcs): the rounding a state's velocity carries from its past (a few units in the last
     // place; also from the projection onto a phase-synchronized line) moves it by more than 1e-9
@@ -1743,17 +1753,18 @@ void add_final_velocity_change(const Prefix& prefix, const State& s, double pf, 
     const double dv = 4.0 * kEps * std::max(std::abs(s.velocity), std::abs(vf));
     const State moved = {s.position, s.velocity + dv, s.acceleration};
     const State e2 = apply(moved, velocity_change(moved.velocity, moved.acceleration, vf, l, true));
-    if (!(miss <= past + rounding + std::abs(e2.position - e.position))) return;
+    own += std::abs(e2.position - e.position);
   }
-  Profile& m = found.scratch;
+  if (!(miss <= past + own)) return ChangeFit::refused;
   m.reset(s);
   m.push(change.t1, change.j1);
   m.push(change.t2, 0.0);
   m.push(change.t3, change.j3);
-  if (!valid_profile(m, {pf, vf, false}, l)) return;
+  if (!valid_profile(m, {pf, vf, false}, l)) return ChangeFit::refused;
   // Validated as integrated; kept ending exactly at the target velocity.
   if (m.count > 0) m.snap_end({m.end().position, vf, 0.0});
-  record_candidate(prefix, m, 1.0, l, found);
+  return miss > own + 1e-12 * target_scale && miss > 1e-3 * motion_extent(m) ? ChangeFit::near_miss
+                                                                             : ChangeFit::on_target;
 }
 
 // Sorted distinct durations of the candidates (near-equal ones merged).
@@ -2097,11 +2108,19 @@ bool time_optimal_position(const State& start, double pf, double vf, const DofLi
   const Prefix prefix{profile.count, profile.duration()};
   Candidates found(profile);
   const ChangeToTarget change(s, vf, l);
-  add_final_velocity_change(prefix, s, pf, vf, l, change, found);
+  const ChangeFit fit = final_velocity_change(s, pf, vf, l, change, found.scratch);
+  Deferred<Profile> near_miss;
+  if (fit == ChangeFit::on_target) record_candidate(prefix, found.scratch, 1.0, l, found);
+  if (fit == ChangeFit::near_miss) near_miss.set(found.scratch);
   const int before = found.count;
   if (closed_forms) step1_polynomial(prefix, s, pf, vf, l, change, found);
   // The safeguarded search (seed appendix A) when the closed forms found nothing.
   if (found.count == before) step1_candidates(prefix, s, pf, vf, l, found);
+  // A near miss is taken only where no member ends on the target. Taken where the exact member was
+  // more than twice as slow (a correction of 1e-10 m at a jerk of 1 m/s³ takes milliseconds where
+  // a remainder may have microseconds), it was taken from states along exact trajectories, whose
+  // remainders are longer than twice the change's late in them: 16 failures in 3 million problems.
+  if (near_miss && found.count == 0) record_candidate(prefix, *near_miss, 1.0, l, found);
   if (found.count == 0) {
     // A state that passes a velocity limit within the tolerance is taken as inside, but the families'
     // ranges hold the limits exactly: at +vmax with a > 0 (1.2e-9 m/s to go beyond it) and 1.6e-3 m

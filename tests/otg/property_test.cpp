@@ -360,6 +360,40 @@ TEST(OtgProperty, SoakProblemsWithLongPlateausAndTinyRemaindersPass) {
   expect_soak_problems_pass({{15, 195944}, {58, 106586}, {46, 185945}, {4, 79562}, {16, 64610}, {13, 42809}});
 }
 
+// Near misses of tiny motions (found by the soak, seeds 55-391; the last two problems from the
+// `edge` property suite after the first half of the fix): a DOF that starts at its target at rest
+// with a small acceleration moves 1e-8 m or less, and from a state along its exact trajectory the
+// velocity change to the target velocity ends a few 1e-9 m off the target, within the remainder's
+// allowance for the rounding a past leaves (1e-9 of the target at metres), so the recalculation
+// took it and was up to 1.3 ms faster than the trajectory it came from. Such a change, off by more
+// than its own rounding and more than 1e-3 of its own motion, is now taken only where no member ends
+// on the target. And one DOF moving alone is phase-synchronized by its own problem, not by a line
+// from position 0 whose allowance is that of the displacement (seed 389: 1e-9 m instead of 4.9e-9 m,
+// so the line refused the remainder its own trajectory had ended with, and took 1.2 ms for 75 µs).
+TEST(OtgProperty, NearMissesOfTinyMotionsAreNotTakenForRemainders) {
+  expect_soak_problems_pass({{55, 159269},
+                             {86, 74720},
+                             {122, 38645},
+                             {158, 101306},
+                             {191, 93854},
+                             {226, 91925},
+                             {316, 95873},
+                             {345, 88214},
+                             {389, 95357},
+                             {391, 183620}});
+  for (
+      const char* line :
+      {R"({"dofs":1,"synchronization":"phase","current_position":[-3.7246358304298401],"current_velocity":[0],"current_acceleration":[-0.041853661917145478],"target_position":[-3.7246358304298401],"target_velocity":[0],"max_velocity":[0.034017501596154041],"max_acceleration":[0.041853661917145478],"max_jerk":[92.574586080737149]})",
+       R"({"dofs":1,"current_position":[-0.0049053437990577162],"current_velocity":[0],"current_acceleration":[-0.0039922251989871153],"target_position":[-0.0049053437990577162],"target_velocity":[0],"max_velocity":[0.2236677161823846],"max_acceleration":[0.01449528108921689],"max_jerk":[12.872015189792901]})"}) {
+    const Solved r = solve_line(line);
+    if (!r.ok) continue;
+    scenarios::Random random(1);
+    scenarios::PropertyOptions o;
+    o.consistency_points = 64;
+    EXPECT_EQ(scenarios::check_problem(r.input, random, o), "") << line;
+  }
+}
+
 // Motions of years (found by the soak; both failed before the fix): each segment's integrated end
 // was compared with its stored exact end to a scale that counted a hold's duration times the jerk
 // limit, so after a hold of 1.5e8 s any acceleration error passed (1e-7 m/s² and more).
