@@ -658,7 +658,7 @@ State push_hold(Profile& p, const State& q, double t2, double v_end) {
 
 // The limits a brake restores: the acceleration limits only (the velocity interface), or the
 // velocity limits as well. With `velocity`, a state whose acceleration runs out beyond a velocity
-// limit by less than half the tolerance the limits are held to counts as inside (see below); with
+// limit by no more than the tolerance the limits are held to counts as inside (see below); with
 // `velocity_exact` it is braked: the retry for the rare state from which no unbraked profile is
 // valid.
 enum class BrakeFor { acceleration, velocity, velocity_exact };
@@ -724,15 +724,17 @@ State brake(const State& s0, const DofLimits& l, Profile& p, BrakeFor what) {
   if (!velocity_limits) return s0;
   // A state whose acceleration runs out exactly on a velocity limit (a point of a time-optimal
   // profile, e.g. fed back from the previous cycle) must not brake because of rounding in v_zero;
-  // nor one that will pass the limit by less than half the tolerance the limits are held to: its
+  // nor one that will pass the limit by no more than the tolerance the limits are held to: its
   // profiles are valid without a brake, and a brake would make a recalculation from a state on a
   // profile that ends on the limit (a 1.7 s remainder, 2.5e-11 beyond it) take 161 s. Nor one
   // already beyond it by less than that, a state on such a pass: braked back onto the limit, the
   // target its profile was about to reach can be behind every profile within the limits (a 20 µs
-  // remainder took 33,058 s). The exact brake (BrakeFor::velocity_exact) is tried when no profile
-  // from the unbraked state is valid.
+  // remainder took 33,058 s). The whole tolerance, as validation allows it: with half of it, a state
+  // on a reversal to -vmax whose last arcs dip 6.2e-10 m/s past it (of a tolerance of 1e-9) was
+  // braked onto the limit and took another reversal, 1.13 s instead of the 78 ms left. The exact
+  // brake (BrakeFor::velocity_exact) is tried when no profile from the unbraked state is valid.
   const double rounding = 1e-12 * (std::abs(v) + a * a / (2.0 * J));
-  const double slack = what == BrakeFor::velocity ? 0.5 : 0.0;
+  const double slack = what == BrakeFor::velocity ? 1.0 : 0.0;
   const double beyond_hi = slack * limit_tolerance(l.vmax), beyond_lo = slack * limit_tolerance(l.vmin);
   const bool over = v > l.vmax + beyond_hi || (a > 0 && v_zero > l.vmax + std::max(rounding, beyond_hi));
   const bool under = v < l.vmin - beyond_lo || (a < 0 && v_zero < l.vmin - std::max(rounding, beyond_lo));

@@ -316,7 +316,7 @@ TEST(OtgProperty, ReversalFromAStateHeadingJustBeyondTheVelocityLimitIsSolved) {
 }
 
 // Found by the soak, seed 233 problem 89495 (session 13; failed before the fix): a DOF at -vmax
-// heading beyond it (a = -1.4e-3 m/s²) passes it by 8e-9 m/s, less than half the limit's tolerance,
+// heading beyond it (a = -1.4e-3 m/s²) passes it by 8e-9 m/s, less than the limit's tolerance,
 // so its 69 µs profile to a target velocity of -vmax is taken without a brake and dips below the
 // limit on the way. From a state on that dip, 3.7e-9 m/s beyond the limit and heading back, the
 // brake fought the velocity itself (only its zero-acceleration velocity had the slack): back on the
@@ -331,7 +331,7 @@ TEST(OtgProperty, StateOnADipJustBeyondTheVelocityLimitContinuesItsProfile) {
   ASSERT_LT(r.trajectory.duration, 1e-4);
   double p, v, a;
   r.trajectory.at_time(t, &p, &v, &a);
-  // On the dip, heading back inside, within half the tolerance.
+  // On the dip, heading back inside, within half the tolerance (also the slack of session 13).
   ASSERT_LT(v, -vmax);
   ASSERT_GT(v, -vmax - 0.5e-9 * vmax);
   ASSERT_GT(a, 0.0);
@@ -344,6 +344,15 @@ TEST(OtgProperty, StateOnADipJustBeyondTheVelocityLimitContinuesItsProfile) {
   ASSERT_FALSE(otg::is_error(otg::calculate(from, rest, &reason))) << reason;
   EXPECT_NEAR(rest.duration, r.trajectory.duration - t, 1e-9);
   EXPECT_EQ(scenarios::check_trajectory(from, rest), "");
+}
+
+// A reversal from +vmax to -vmax at its start position, with a second DOF (found by the soak,
+// seed 402): the reversal's last arcs dip 6.2e-10 m/s past -vmax, within the tolerance of 1e-9
+// that validation allows. From a state 0.45 s in, on those arcs, the brake, which allowed half the
+// tolerance, put the DOF back on -vmax, and from there it took a whole reversal more: 1.13 s
+// instead of the 78 ms left. The brake now allows the whole tolerance.
+TEST(OtgProperty, StateOnALastArcDippingWithinTheToleranceIsNotBraked) {
+  expect_soak_problems_pass({{402, 184040}});
 }
 
 // More found by the soak (all failed before the fixes, the first at the start of session 5 already):
