@@ -1726,11 +1726,13 @@ void step1_candidates(const Prefix& prefix, const State& s, double pf, double vf
 // leaves: the velocity as the velocity interface's snap, the position to 1e-9 of the target (the
 // issue allows 1e-8) plus the rounding of the positions the change passes.
 //
-// A change that misses by more than its own rounding (and 1e-12 of the target) and by more than
-// 1e-3 of its own motion may be a near miss instead: a tiny motion that only comes close to the
-// target (a state 0.85 ms into a 2 ms motion at 3.7 m whose velocity change moves 2.6e-9 m and ends
-// 3.1e-9 m short; the exact remainder took 1.13 ms, the change 0.89 ms). What a past leaves is
-// rounding of the motion that led there, small against a remainder's own motion except at its end.
+// A change that misses by more than its own rounding and by more than 1e-3 of its own motion may be
+// a near miss instead: a tiny motion that only comes close to the target (a state 0.85 ms into a
+// 2 ms motion at 3.7 m whose velocity change moves 2.6e-9 m and ends 3.1e-9 m short; the exact
+// remainder took 1.13 ms, the change 0.89 ms). What a past leaves is rounding of the motion that
+// led there, small against a remainder's own motion except at its end. A miss within 1e-12 of the
+// target is no near miss: validation takes a family member as on target to that (ends_on), and
+// remainders of motions of 1e-14 m at metres miss by that much (seeds 41 and 62 of the soak).
 enum class ChangeFit { refused, on_target, near_miss };
 
 // Builds the velocity change into `m` (from `s`) and judges it as above.

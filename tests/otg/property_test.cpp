@@ -675,6 +675,36 @@ TEST(OtgProperty, VelocityChangeMatchesClosedForm) {
   });
 }
 
+// The near misses' own family, probed densely (the soak recalculates from one state per problem):
+// one DOF at rest at its target with an acceleration of U(-1, 1)·amax, limits 10^U(-2, 2) (jerk
+// to 10^2.5), so that it moves out and back by 1e-14 to 1e-2 m; every synchronization; each
+// recalculated from 8 states. Some recalculations still take a faster profile that ends within the
+// tolerance the families' members are held to (1e-12 of the position), or an exact one slower by
+// less than 1e-3 (docs/otg.md, Known limits): 0.25-0.3 % of the problems, 0.6 % before session 14.
+TEST(OtgProperty, TinyMotionsFromRestAtTheTargetAreReproduced) {
+  run_problems(
+      "tiny-motions", 10, problem_count(6000),
+      [](std::uint64_t, scenarios::Random& r) -> std::string {
+        otg::Input in(1);
+        in.max_velocity[0] = std::pow(10.0, r.uniform(-2, 2));
+        in.max_acceleration[0] = std::pow(10.0, r.uniform(-2, 2));
+        in.max_jerk[0] = std::pow(10.0, r.uniform(-2, 2.5));
+        in.current_position[0] = r.normal(0, 4);
+        in.target_position[0] = in.current_position[0];
+        in.current_acceleration[0] = r.uniform(-1, 1) * in.max_acceleration[0];
+        const std::uint64_t sync = r.below(3);
+        in.synchronization = sync == 0   ? otg::Synchronization::time
+                             : sync == 1 ? otg::Synchronization::phase
+                                         : otg::Synchronization::none;
+        scenarios::PropertyOptions o;
+        o.check.dense_samples = 16;
+        o.consistency_points = 8;
+        const std::string failure = scenarios::check_problem(in, r, o);
+        return failure.empty() ? failure : scenarios::failure_line(in, failure);
+      },
+      0.004);
+}
+
 // A state 1.7 s before the end of a motion that ends on its velocity limit (vf = vmin), on its
 // last arcs: its acceleration runs out 2.5e-11 m/s beyond the limit (found by the soak, seed 14,
 // from a 80 s edge-family motion). That is within the tolerance the limits are held to, so it is not
