@@ -182,7 +182,11 @@ bool phase_synchronize(const Input& in, Trajectory& traj, bool& trivial_line) {
   }
 
   Profile line_profile;
-  const State s0{0.0, s_v0, s_a0};
+  // The line's coordinate starts at the positions' magnitude, so that its allowances for rounding
+  // are the DOFs' own: from 0, they were the displacement's (a remainder 6e-12 m off on a line of
+  // 1.2e-9 m was refused for a member 8 % slower, though the DOFs at 400-740 m resolve only 1e-13).
+  const double x0 = position_scale, line_target = x0 + s_dp;
+  const State s0{x0, s_v0, s_a0};
   bool ok = false;
   if (velocity_interface) {
     ok = detail::time_optimal_velocity(s0, s_vf, line, line_profile);
@@ -191,7 +195,7 @@ bool phase_synchronize(const Input& in, Trajectory& traj, bool& trivial_line) {
     }
   } else {
     BlockedIntervals blocked;
-    ok = detail::time_optimal_position(s0, s_dp, s_vf, line, line_profile, blocked);
+    ok = detail::time_optimal_position(s0, line_target, s_vf, line, line_profile, blocked);
     if (ok && in.minimum_duration && *in.minimum_duration > line_profile.duration()) {
       // As for time synchronization: a blocked duration worth probing is tried first (a state fed
       // back 1.28 s into a 4.35 s motion has its remainder an ulp inside an interval it begins,
@@ -202,12 +206,12 @@ bool phase_synchronize(const Input& in, Trajectory& traj, bool& trivial_line) {
       for (std::size_t k = 0; k < blocked.count && !ok; ++k) {
         const Interval& iv = blocked.intervals[k];
         if (blocked.blocks(t) && t > iv.begin && t < iv.end) {
-          ok =
-              worth_probing(iv, t, fastest, s_dp) && detail::fixed_time_position(s0, s_dp, s_vf, line, t, line_profile);
+          ok = worth_probing(iv, t, fastest, line_target) &&
+               detail::fixed_time_position(s0, line_target, s_vf, line, t, line_profile);
           if (!ok) t = iv.end;
         }
       }
-      ok = ok || detail::fixed_time_position(s0, s_dp, s_vf, line, t, line_profile);
+      ok = ok || detail::fixed_time_position(s0, line_target, s_vf, line, t, line_profile);
     }
   }
   if (!ok) return false;
@@ -224,7 +228,7 @@ bool phase_synchronize(const Input& in, Trajectory& traj, bool& trivial_line) {
     for (std::size_t k = 0; k < line_profile.count; ++k) {
       const State& to = line_profile.ends[k];
       const double t = line_profile.segments[k].duration;
-      magnitude = std::max(magnitude, std::abs(to.position));
+      magnitude = std::max(magnitude, std::abs(to.position - x0));
       v_peak = std::max(v_peak, std::abs(to.velocity));
       a_peak = std::max(a_peak, std::abs(to.acceleration));
       span += std::max(std::abs(from.velocity), std::abs(to.velocity)) * t +
@@ -233,7 +237,7 @@ bool phase_synchronize(const Input& in, Trajectory& traj, bool& trivial_line) {
     }
     for (std::size_t i = 0; i < n; ++i) {
       if (!in.enabled[i] || velocity_interface) continue;
-      const double reached = in.current_position[i] + dir[i] * e.position;
+      const double reached = in.current_position[i] + dir[i] * (e.position - x0);
       const double allowed = detail::target_accuracy(in.target_position[i],
                                                      std::abs(in.current_position[i]) + std::abs(dir[i]) * magnitude,
                                                      std::abs(dir[i]) * span);
@@ -279,7 +283,7 @@ bool phase_synchronize(const Input& in, Trajectory& traj, bool& trivial_line) {
     for (std::size_t k = 0; k < line_profile.count; ++k) {
       const State& e = line_profile.ends[k];
       p.push(line_profile.segments[k].duration, line_profile.segments[k].jerk * dir[i],
-             {s0.position + dir[i] * e.position, dir[i] * e.velocity, dir[i] * e.acceleration});
+             {s0.position + dir[i] * (e.position - x0), dir[i] * e.velocity, dir[i] * e.acceleration});
     }
   }
   return true;

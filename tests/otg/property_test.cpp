@@ -346,6 +346,15 @@ TEST(OtgProperty, StateOnADipJustBeyondTheVelocityLimitContinuesItsProfile) {
   EXPECT_EQ(scenarios::check_trajectory(from, rest), "");
 }
 
+// A phase line of five DOFs at 400-740 m, 5e-4 s before its end (found by the soak, seed 156,
+// book family, after the near-miss rule): the line's remainder, the velocity change, ended 6e-12 m
+// off a line target of 1.2e-9 m, which from position 0 looked like a near miss, and the line took
+// an exact member 8 % slower; the DOFs themselves resolve only 1e-13 of their positions. The line's
+// coordinate now starts at the positions' magnitude.
+TEST(OtgProperty, LineRemainderAtTheDofsPositionScaleIsTaken) {
+  expect_soak_problems_pass({{156, 181132}});
+}
+
 // A reversal from +vmax to -vmax at its start position, with a second DOF (found by the soak,
 // seed 402): the reversal's last arcs dip 6.2e-10 m/s past -vmax, within the tolerance of 1e-9
 // that validation allows. From a state 0.45 s in, on those arcs, the brake, which allowed half the
