@@ -131,12 +131,11 @@ bool phase_synchronize(const Input& in, Trajectory& traj, bool& trivial_line) {
   if (!project(dp, s_dp, position_scale) || !project(v0, s_v0) || !project(a0, s_a0) || !project(vf, s_vf))
     return false;
   // One DOF moving alone (the others still, to the collinearity tolerance) moves along its own
-  // axis, and its own time-optimal profile is the line's: time synchronization computes it, at the
-  // DOF's own position scale. The line, from position 0 to the displacement, held it to the
-  // displacement's scale instead, so that phase and time synchronization differed for one DOF (a
-  // state fed back 1 ms into a 1.1 ms motion at 4.9 m: its remainder, the velocity change, ends
-  // 3.7e-9 m short of the target, within the allowance for 4.9 m but not for 3.7e-9 m, and the
-  // line took 1.2 ms instead of the 75 µs left).
+  // axis, and its own time-optimal profile is the line's: time synchronization computes it, so that
+  // phase and time synchronization agree for one DOF. (A line solved from position 0 to the
+  // displacement held it to the displacement's allowances: from a state 1 ms into a 1.1 ms motion
+  // at 4.9 m, the remainder its trajectory ended with, 3.7e-9 m short of the target, within the
+  // allowance at 4.9 m but not at 3.7e-9 m, was refused, and the line took 1.2 ms for 75 µs.)
   {
     int moving = 0;
     for (std::size_t i = 0; i < n; ++i) moving += in.enabled[i] && dir[i] != 0.0;

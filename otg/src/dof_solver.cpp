@@ -2475,7 +2475,8 @@ bool fixed_time_velocity(const State& start, double vf, const DofLimits& l, doub
   // A start whose time-optimal change snaps to the single arc that brings a to zero (the target
   // velocity is that arc's end to rounding) needs the plateau's gain ap·t2 to cancel that rounding,
   // which a plateau of a few ulps cannot: two DOFs on their last arcs of one synchronized motion,
-  // fed back 5,389 s in, had minima 1.3e-12 s apart, and the slower one's duration had no root.
+  // fed back 5,389 s in, had minima 1.3e-12 s apart, and the faster one had no root at the slower
+  // one's duration.
   // The arc, then a cruise at the target velocity, is that member to rounding.
   if (!snaps_to_single_arc(s.velocity, s.acceleration, vf, l, true)) return false;
   Profile m;
