@@ -689,7 +689,8 @@ TEST(OtgProperty, VelocityChangeMatchesClosedForm) {
 // to 10^2.5), so that it moves out and back by 1e-14 to 1e-2 m; every synchronization; each
 // recalculated from 8 states. Some recalculations still take a faster profile that ends within the
 // tolerance the families' members are held to (1e-12 of the position), or an exact one slower by
-// less than 1e-3 (docs/otg.md, Known limits): 0.25-0.3 % of the problems, 0.6 % before session 14.
+// less than 1e-3 (docs/otg.md, Known limits): 0.2-0.3 % of the problems, 0.4-0.6 % with session
+// 13's build.
 TEST(OtgProperty, TinyMotionsFromRestAtTheTargetAreReproduced) {
   run_problems(
       "tiny-motions", 10, problem_count(6000),
