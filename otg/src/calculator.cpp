@@ -214,6 +214,17 @@ bool phase_synchronize(const Input& in, Trajectory& traj, bool& trivial_line) {
     }
   }
   if (!ok) return false;
+  // Nor faster than some DOF alone, beyond the 1e-9 (at least 1e-9 s) that time-optimality is
+  // judged to: the line's problem is not any DOF's own, and where a motion of 1e-10 m is near the
+  // 1e-12 of its position that validation allows, the line took a member ending within it which
+  // the DOF's own Step 1 did not (1e-9 s before that DOF's minimum, seeds 278 and 308 of the soak).
+  {
+    double slowest = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (in.enabled[i]) slowest = std::max(slowest, traj.min_durations[i]);
+    }
+    if (line_profile.duration() < slowest - 1e-9 * std::max(1.0, slowest)) return false;
+  }
   // Each DOF must land on its own target to the usual accuracy, as a DOF's own profile must (1e-8
   // of its target, plus the rounding of the positions and the span passed): the line's target is
   // the displacement, whose larger scale admits members that miss a DOF's target (2e-8 m off a

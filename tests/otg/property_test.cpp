@@ -355,6 +355,14 @@ TEST(OtgProperty, LineRemainderAtTheDofsPositionScaleIsTaken) {
   expect_soak_problems_pass({{156, 181132}});
 }
 
+// Two DOFs at rest at their targets with small accelerations, phase-synchronized (found by the
+// soak, seeds 278 and 308, after the near-miss rule): each moves 1e-10 m or less, and the line took
+// a member within the 1e-12 of the position that validation allows which one DOF's own Step 1 did
+// not, ending 1e-9 s before that DOF's minimum. A line faster than a DOF alone is not taken.
+TEST(OtgProperty, LineIsNeverFasterThanADofAlone) {
+  expect_soak_problems_pass({{278, 44693}, {308, 39968}});
+}
+
 // A reversal from +vmax to -vmax at its start position, with a second DOF (found by the soak,
 // seed 402): the reversal's last arcs dip 6.2e-10 m/s past -vmax, within the tolerance of 1e-9
 // that validation allows. From a state 0.45 s in, on those arcs, the brake, which allowed half the
