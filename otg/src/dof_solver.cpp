@@ -401,13 +401,15 @@ RoundingScales rounding_scales(const Profile& p, std::size_t last) {
 
 // Whether the end position of `p` is on `position`: within 1e-8 of the largest position magnitude
 // along the profile (what doubles resolve), and no more than rounding of the profile's own scale
-// (its span), so that a near miss of a tiny motion is not taken for a solution. The 1e-12·magnitude
-// term admits what a start state carries from a longer motion before it (a short remainder cannot
-// correct the rounding of its past). And never beyond the 1e-8 of the target itself plus
-// the rounding of the magnitudes passed: a long motion's span (1e-11 of 5e5 m) would otherwise admit
-// a member 2e-6 off.
+// (its span) and of the positions it passes (16 units in their last place), so that a near miss of
+// a tiny motion is not taken for a solution. (It was 1e-12 of the positions: members of motions of
+// 1e-11 m at metres ending 4.5e-12 m off were taken from some states of a motion and not from
+// others, 0.3 ms faster.) What a start state carries from a longer motion before it is admitted for
+// the velocity change alone (final_velocity_change). And never beyond the 1e-8 of the target
+// itself plus the rounding of the magnitudes passed: a long motion's span (1e-11 of 5e5 m) would
+// otherwise admit a member 2e-6 off.
 bool ends_on(double miss, double position, double magnitude, double span) {
-  return !(miss > 1e-8 * std::max(1.0, magnitude) || miss > 1e-11 * span + 1e-12 * magnitude + 1e-300 ||
+  return !(miss > 1e-8 * std::max(1.0, magnitude) || miss > 1e-11 * span + 16.0 * kEps * magnitude + 1e-300 ||
            miss > target_accuracy(position, magnitude, span));
 }
 
@@ -1730,9 +1732,13 @@ void step1_candidates(const Prefix& prefix, const State& s, double pf, double vf
 // a near miss instead: a tiny motion that only comes close to the target (a state 0.85 ms into a
 // 2 ms motion at 3.7 m whose velocity change moves 2.6e-9 m and ends 3.1e-9 m short; the exact
 // remainder took 1.13 ms, the change 0.89 ms). What a past leaves is rounding of the motion that
-// led there, small against a remainder's own motion except at its end. A miss within 1e-12 of the
-// target is no near miss: validation takes a family member as on target to that (ends_on), and
-// remainders of motions of 1e-14 m at metres miss by that much (seeds 41 and 62 of the soak).
+// led there, small against a remainder's own motion except at its end. A miss within 64 units in
+// the last place of the target beyond the change's own rounding is no near miss: the last arc of a
+// 6.2 s motion at 742 m through 470 m/s, fed back 0.5 ms before its end, misses by 5.8e-12 m (53 of
+// them), and its nearest member is a wiggle 8 % slower. The floor was 1e-12 of the target: then
+// motions of 1e-11 m at metres were taken for remainders from some of their states and not from
+// others. (A past leaves a few units in the last place of its span: 1e-12 of the target covered
+// pasts whose span is a thousand times the target's magnitude, 64 units cover ten times.)
 enum class ChangeFit { refused, on_target, near_miss };
 
 // Builds the velocity change into `m` (from `s`) and judges it as above.
@@ -1767,8 +1773,8 @@ ChangeFit final_velocity_change(const State& s, double pf, double vf, const DofL
   if (!valid_profile(m, {pf, vf, false}, l)) return ChangeFit::refused;
   // Validated as integrated; kept ending exactly at the target velocity.
   if (m.count > 0) m.snap_end({m.end().position, vf, 0.0});
-  return miss > own + 1e-12 * target_scale && miss > 1e-3 * motion_extent(m) ? ChangeFit::near_miss
-                                                                             : ChangeFit::on_target;
+  return miss > own + 64.0 * kEps * target_scale && miss > 1e-3 * motion_extent(m) ? ChangeFit::near_miss
+                                                                                   : ChangeFit::on_target;
 }
 
 // Sorted distinct durations of the candidates (near-equal ones merged).

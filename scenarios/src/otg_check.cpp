@@ -507,12 +507,38 @@ otg::Input mirrored(const otg::Input& in) {
   return m;
 }
 
-double recalculation_time_floor(const otg::Input& in) {
+double recalculation_time_floor(const otg::Input& in, const otg::Trajectory& traj) {
+  constexpr double eps = std::numeric_limits<double>::epsilon();
+  const double T = traj.duration;
   double floor = 0.0;
   for (std::size_t i = 0; i < in.dofs(); ++i) {
     if (!in.enabled[i]) continue;
     const double V = std::max(in.max_velocity[i], -in.min_velocity_of(i));
-    floor = std::max(floor, std::sqrt(8 * std::numeric_limits<double>::epsilon() * V / in.max_jerk[i]));
+    floor = std::max(floor, std::sqrt(8 * eps * V / in.max_jerk[i]));
+    // The position term, for the DOFs that set the duration (their minimum or a blocked interval
+    // ends there): the DOF's peak speed and largest position magnitude along its profile.
+    bool sets_duration = std::abs(traj.min_durations[i] - T) <= 1e-9 * std::max(1.0, T);
+    const otg::BlockedIntervals& blocked = traj.blocked_intervals[i];
+    for (std::size_t k = 0; k < blocked.count; ++k) {
+      sets_duration = sets_duration || std::abs(blocked.intervals[k].end - T) <= 1e-9 * std::max(1.0, T);
+    }
+    if (!sets_duration) continue;
+    const otg::Profile& p = traj.profiles[i];
+    double v_peak = std::abs(p.start.velocity), magnitude = std::max(1.0, std::abs(p.start.position));
+    for (std::size_t k = 0; k < p.count; ++k) {
+      const otg::State& from = k ? p.ends[k - 1] : p.start;
+      const otg::Segment& seg = p.segments[k];
+      // The velocity extremum inside the segment, where the acceleration crosses zero.
+      if (seg.jerk != 0.0) {
+        const double t = -from.acceleration / seg.jerk;
+        if (t > 0.0 && t < seg.duration) {
+          v_peak = std::max(v_peak, std::abs(from.velocity - from.acceleration * from.acceleration / (2.0 * seg.jerk)));
+        }
+      }
+      v_peak = std::max(v_peak, std::abs(p.ends[k].velocity));
+      magnitude = std::max(magnitude, std::abs(p.ends[k].position));
+    }
+    if (v_peak > 0.0) floor = std::max(floor, 4.0 * eps * magnitude / v_peak);
   }
   return floor;
 }

@@ -57,7 +57,7 @@ std::string check_problem(const otg::Input& in, Random& random, const PropertyOp
       if (in.enabled[i] && moves_on) horizon = std::min(horizon, traj.min_durations[i]);
     }
   }
-  const double t_floor = recalculation_time_floor(in);  // sqrt conditioning of the finish instant
+  const double t_floor = recalculation_time_floor(in, traj);  // conditioning of the finish instant
   for (int k = 0; k < o.consistency_points && horizon > 0; ++k) {
     const double t = random.uniform(0.0, horizon);
     const otg::Input mid = state_at(in, traj, t);

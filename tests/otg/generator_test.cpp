@@ -133,8 +133,8 @@ TEST(OtgGenerator, RecalculationEveryCycleDoesNotDrift) {
         // Up to the last cycle before the end: at the end itself the state is the target up to
         // rounding, and a target velocity makes "just past it" a different problem (come back).
         const double end = first.duration - 1e-9 * std::max(1.0, first.duration);
-        // The sqrt conditioning floor of the finish instant (otg_check.hpp); 1e-9 applies on top.
-        const double t_floor = scenarios::recalculation_time_floor(in);
+        // The conditioning floor of the finish instant (otg_check.hpp); 1e-9 applies on top.
+        const double t_floor = scenarios::recalculation_time_floor(in, first);
         for (long long k = 1; (k - 1) * dt < end; ++k) {
           if (otg::is_error(otg::calculate(in, fresh, &reason))) {
             return scenarios::failure_line(original, fmt("cycle %.0f: ", k) + reason);

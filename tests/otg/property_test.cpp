@@ -420,6 +420,41 @@ TEST(OtgProperty, NearMissesOfTinyMotionsAreNotTakenForRemainders) {
   }
 }
 
+// Motions of 1e-11 m and less at metres, at rest at their targets with an acceleration (the soak,
+// session 14): a remainder's velocity change ended 4.5e-12 m from a target at 7.38 m, within the
+// 1e-12 of the target that then made it on target (and a family member ending there on it), so a
+// state 0.33 ms into the motion took 0.37 ms for the remaining 0.42 ms of the exact member. A family
+// member must now end within 16 units in the last place of the positions it passes (plus 1e-11 of
+// its span), and a velocity change within its own rounding plus 64 of them, else it is a near miss.
+TEST(OtgProperty, RemaindersOfMotionsOfAFewThousandUlpsAreTheirOwn) {
+  expect_soak_problems_pass({{52, 173678}, {94, 23468}, {258, 142700}, {311, 159143}, {351, 79061}, {167, 34382}});
+}
+
+// The conditioning floor of a recalculated finish instant (otg_check.hpp): the square root term for
+// ordinary motions; for a motion of 1e-12 m at 4.26 m, at up to 3.9e-8 m/s, the time its positions'
+// rounding takes (4·eps·4.26 / 3.9e-8 = 1e-7 s, 66 times the square root term); a DOF slowed down
+// to the synchronized duration adds nothing, however slowly it moves.
+TEST(OtgProperty, RecalculationFloorIsTheRoundingOfTheFinish) {
+  constexpr double eps = std::numeric_limits<double>::epsilon();
+  const Solved ordinary = solve_line(
+      R"({"dofs":2,"current_position":[0,0],"target_position":[1,1e-12],"max_velocity":[1,1],"max_acceleration":[1,1],"max_jerk":[1,1]})");
+  ASSERT_TRUE(ordinary.ok);
+  EXPECT_DOUBLE_EQ(scenarios::recalculation_time_floor(ordinary.input, ordinary.trajectory), std::sqrt(8 * eps));
+  const Solved tiny = solve_line(
+      R"({"dofs":1,"current_position":[-4.260107900654462],"current_acceleration":[0.0037943366665663006],"target_position":[-4.260107900654462],"max_velocity":[0.22727432023363306],"max_acceleration":[0.0798265311389241],"max_jerk":[184.70861011448818]})");
+  ASSERT_TRUE(tiny.ok);
+  double v_peak = 0.0;
+  for (int k = 0; k <= 1000; ++k) {
+    double p, v, a;
+    tiny.trajectory.at_time(tiny.trajectory.duration * k / 1000, &p, &v, &a);
+    v_peak = std::max(v_peak, std::abs(v));
+  }
+  const double floor = scenarios::recalculation_time_floor(tiny.input, tiny.trajectory);
+  EXPECT_GE(floor, 4 * eps * 4.260107900654462 / v_peak * 0.999);
+  EXPECT_LE(floor, 4 * eps * 4.260107900654462 / v_peak * 1.01);
+  EXPECT_GT(floor, 50 * std::sqrt(8 * eps * 0.22727432023363306 / 184.70861011448818));
+}
+
 // Motions of years (found by the soak; both failed before the fix): each segment's integrated end
 // was compared with its stored exact end to a scale that counted a hold's duration times the jerk
 // limit, so after a hold of 1.5e8 s any acceleration error passed (1e-7 m/s² and more).
@@ -696,9 +731,8 @@ TEST(OtgProperty, VelocityChangeMatchesClosedForm) {
 // one DOF at rest at its target with an acceleration of U(-1, 1)·amax, limits 10^U(-2, 2) (jerk
 // to 10^2.5), so that it moves out and back by 1e-14 to 1e-2 m; every synchronization; each
 // recalculated from 8 states. Some recalculations still take a faster profile that ends within the
-// tolerance the families' members are held to (1e-12 of the position), or an exact one slower by
-// less than 1e-3 (docs/otg.md, Known limits): 0.2-0.3 % of the problems, 0.4-0.6 % with session
-// 13's build.
+// rounding allowed a remainder (docs/otg.md, Known limits): 0.05 % of the problems, 0.2-0.3 % with
+// session 14's build, 0.4-0.6 % with session 13's.
 TEST(OtgProperty, TinyMotionsFromRestAtTheTargetAreReproduced) {
   run_problems(
       "tiny-motions", 10, problem_count(6000),
@@ -720,7 +754,7 @@ TEST(OtgProperty, TinyMotionsFromRestAtTheTargetAreReproduced) {
         const std::string failure = scenarios::check_problem(in, r, o);
         return failure.empty() ? failure : scenarios::failure_line(in, failure);
       },
-      0.004);
+      0.0015);
 }
 
 // A state 1.7 s before the end of a motion that ends on its velocity limit (vf = vmin), on its
