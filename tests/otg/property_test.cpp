@@ -430,6 +430,15 @@ TEST(OtgProperty, RemaindersOfMotionsOfAFewThousandUlpsAreTheirOwn) {
   expect_soak_problems_pass({{52, 173678}, {94, 23468}, {258, 142700}, {311, 159143}, {351, 79061}, {167, 34382}});
 }
 
+// A state 1.3e-7 s before the end of a plateau at the acceleration limit, 0.14 s into a 0.64 s
+// motion (the soak, seed 160): its velocity change to the target skips the rest of the plateau and
+// ends 2.6e-9 m short, within the rounding a past may leave (1e-9 of the target), and was taken,
+// 3.1e-7 s faster than the continuation of the trajectory. A member that slow is now the
+// continuation, taken instead.
+TEST(OtgProperty, RemainderCutShortByItsVelocityChangeIsContinued) {
+  expect_soak_problems_pass({{160, 111449}});
+}
+
 // The conditioning floor of a recalculated finish instant (otg_check.hpp): the square root term for
 // ordinary motions; for a motion of 1e-12 m at 4.26 m, at up to 3.9e-8 m/s, the time its positions'
 // rounding takes (4·eps·4.26 / 3.9e-8 = 1e-7 s, 66 times the square root term); a DOF slowed down
