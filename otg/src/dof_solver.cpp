@@ -787,16 +787,36 @@ struct Candidates {
 // -vmax whose last arc dips 8e-12 m/s past -vmax (within the tolerance) is as fast as the velocity
 // change with a cruise of 4e-6 s on -vmax, but from its states, on the limit, no member dips past
 // it again, and a recalculation took 19 s instead of 2 s; the cruise is reproduced.
-// `member_excess` gives the member's velocity_excess, computed only for such a tie.
+//
+// Nor is a member faster only by what its excess over the limits buys, at most the duration times
+// the excess over the smaller velocity limit: from a state cruising on -vmin 8.5e-5 s before a
+// reversal, a member dipping 3.4e-10 m/s past -vmin (within the tolerance) was 2.9e-8 s faster than
+// the cruise on the limit that the trajectory had taken from its start, where no member dips past
+// it. The cruise is kept, and the dip is not a solution either (no blocked interval between both).
+// Such near-equal pairs are told apart only within 1e-6 of the duration, where `member_excess`
+// (the member's velocity_excess) is computed; elsewhere the faster candidate is taken.
+enum class Pick { keep, take, take_dropping_best, drop };
+
 template <class Excess>
-bool replaces_best(const Candidates& found, double duration, std::size_t segments, const DofLimits& l,
-                   Excess&& member_excess) {
-  if (found.count == 0) return true;
+Pick pick_candidate(const Candidates& found, double duration, std::size_t segments, const DofLimits& l,
+                    Excess&& member_excess) {
+  if (found.count == 0) return Pick::take;
   const double best = found.best.duration(), tie = std::max(1e-12 * std::max(1.0, best), 1e-9 * best);
-  if (duration < best - tie) return true;
-  if (!(duration <= best + tie)) return false;
-  if (segments != found.best.count) return segments < found.best.count;
-  return member_excess() < velocity_excess(found.best, found.best_prefix, l);
+  const double window = 1e-6 * best, speed = std::min(l.vmax, -l.vmin);
+  if (duration < best - tie) {
+    if (!(duration >= best - window)) return Pick::take;
+    const double excess = member_excess();
+    const bool bought = excess > 0.0 && best - duration <= best * excess / speed;
+    return bought && velocity_excess(found.best, found.best_prefix, l) == 0.0 ? Pick::drop : Pick::take;
+  }
+  if (!(duration <= best + tie)) {
+    if (!(duration <= best + window)) return Pick::keep;
+    const double best_excess = velocity_excess(found.best, found.best_prefix, l);
+    const bool bought = best_excess > 0.0 && duration - best <= duration * best_excess / speed;
+    return bought && member_excess() == 0.0 ? Pick::take_dropping_best : Pick::keep;
+  }
+  if (segments != found.best.count) return segments < found.best.count ? Pick::take : Pick::keep;
+  return member_excess() < velocity_excess(found.best, found.best_prefix, l) ? Pick::take : Pick::keep;
 }
 
 // ---- Step 1 families (up direction, mirrored coordinates) ----
@@ -936,8 +956,15 @@ bool family_vel(const Step1Context& c, Profile& out, double* cruise_distance = n
 void record_candidate(const Prefix& prefix, const Profile& member, double d, const DofLimits& l, Candidates& found) {
   double duration = prefix.duration;  // then summed on in the order Profile::duration() sums
   for (std::size_t k = 0; k < member.count; ++k) duration += member.segments[k].duration;
-  if (replaces_best(found, duration, prefix.count + member.count, l,
-                    [&] { return velocity_excess(member, 0, mirrored(l, d)); })) {
+  const Pick pick = pick_candidate(found, duration, prefix.count + member.count, l,
+                                   [&] { return velocity_excess(member, 0, mirrored(l, d)); });
+  if (pick == Pick::drop) return;
+  if (pick == Pick::take_dropping_best) {
+    const double dropped = found.best.duration();
+    found.count = static_cast<int>(
+        std::remove(found.durations.begin(), found.durations.begin() + found.count, dropped) - found.durations.begin());
+  }
+  if (pick != Pick::keep) {
     found.best_prefix = prefix.count;
     found.best.count = prefix.count;  // the brake stays; only the segments in use are copied
     append_mirrored(found.best, member, d);

@@ -439,6 +439,14 @@ TEST(OtgProperty, RemainderCutShortByItsVelocityChangeIsContinued) {
   expect_soak_problems_pass({{160, 111449}});
 }
 
+// A state cruising on -vmin 8.5e-5 s before a reversal, 0.58 s into a 0.84 s motion (the soak, seed
+// 288): a member dipping 3.4e-10 m/s past -vmin, within the limits' tolerance, was taken 2.9e-8 s
+// faster than the cruise on the limit the trajectory had taken from its start. A member faster only
+// by what its excess buys is not taken.
+TEST(OtgProperty, CruiseOnTheLimitIsPreferredToADipFasterOnlyByItsExcess) {
+  expect_soak_problems_pass({{288, 167051}});
+}
+
 // The conditioning floor of a recalculated finish instant (otg_check.hpp): the square root term for
 // ordinary motions; for a motion of 1e-12 m at 4.26 m, at up to 3.9e-8 m/s, the time its positions'
 // rounding takes (4·eps·4.26 / 3.9e-8 = 1e-7 s, 66 times the square root term); a DOF slowed down
