@@ -281,7 +281,14 @@ bool phase_synchronize(const Input& in, Trajectory& traj, bool& trivial_line) {
       const double passed = std::max(std::abs(in.current_position[i]), std::abs(dir[i]) * magnitude);
       // The velocity interface has no target position; its positions are still the segments'.
       const double position_scale = velocity_interface ? passed : std::abs(in.target_position[i]);
-      if (miss_p > 1e-10 * std::max(1.0, position_scale) + 8.0 * kEps * passed + resolved_p) return false;
+      // A start off the line by the rounding of its own velocity and acceleration (tens of units in
+      // their last place after hours of motion) may creep up to 1e-9 of the target, a tenth of the
+      // accuracy: 8,151 s into a 17,174 s line, a DOF 48 ulps of 18.9 m/s and 47 of 4.7e-3 m/s² off
+      // it creeps 3.2e-9 m at 4.6 m over the 9,023 s left, and time synchronization was 0.011 s faster.
+      const bool rounding_off = dv0 <= 64.0 * kEps * std::abs(in.current_velocity[i]) &&
+                                da0 <= 64.0 * kEps * std::abs(in.current_acceleration[i]);
+      const double creep = (rounding_off ? 1e-9 : 1e-10) * std::max(1.0, position_scale);
+      if (miss_p > creep + 8.0 * kEps * passed + resolved_p) return false;
     }
   }
   traj.duration = line_profile.duration();

@@ -447,6 +447,15 @@ TEST(OtgProperty, CruiseOnTheLimitIsPreferredToADipFasterOnlyByItsExcess) {
   expect_soak_problems_pass({{288, 167051}});
 }
 
+// A state 8,151 s into a 17,174 s phase-synchronized motion (the soak, seed 358): one DOF's velocity
+// and acceleration are 48 and 47 units in their last place off the line, which over the 9,023 s
+// left creeps 3.2e-9 m, beyond the 6.4e-10 m then allowed, so the line was refused and time
+// synchronization took 0.011 s less. Rounding of the state's own may now creep up to 1e-9 of the
+// target.
+TEST(OtgProperty, LineFedBackAfterHoursIsKept) {
+  expect_soak_problems_pass({{358, 114482}});
+}
+
 // The conditioning floor of a recalculated finish instant (otg_check.hpp): the square root term for
 // ordinary motions; for a motion of 1e-12 m at 4.26 m, at up to 3.9e-8 m/s, the time its positions'
 // rounding takes (4·eps·4.26 / 3.9e-8 = 1e-7 s, 66 times the square root term); a DOF slowed down
