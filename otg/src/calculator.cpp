@@ -353,20 +353,36 @@ Result calculate(const Input& in, Trajectory& traj, std::string* reason) {
     return detail::fixed_time_position(state_of(in, i), in.target_position[i], in.target_velocity[i], limits_of(in, i),
                                        T, probe);
   };
+  auto step2_reaches = [&](std::size_t i, double T) {
+    Profile probe;
+    return velocity_interface
+               ? detail::fixed_time_velocity(state_of(in, i), in.target_velocity[i], limits_of(in, i), T, probe)
+               : reachable(i, T);
+  };
   for (bool moved = true; moved;) {
     moved = false;
     for (std::size_t i = 0; i < n; ++i) {
       BlockedIntervals& b = traj.blocked_intervals[i];
       for (std::size_t k = 0; k < b.count; ++k) {
-        if (b.blocks(t_sync) && t_sync > b.intervals[k].begin && t_sync < b.intervals[k].end) {
-          // traj.profiles[i] is still the time-optimal profile (Step 2 has not run yet).
-          if (worth_probing(b.intervals[k], t_sync, traj.profiles[i], in.target_position[i]) && reachable(i, t_sync)) {
-            b.intervals[k].begin = t_sync;  // reported as known: blocked, if at all, only after t_sync
-            continue;
-          }
-          t_sync = b.intervals[k].end;
-          moved = true;
+        const Interval iv = b.intervals[k];
+        if (!(t_sync > iv.begin && t_sync < iv.end)) continue;
+        // A duration within rounding of the begin is taken as reachable (BlockedIntervals::blocks),
+        // but where the begin is the DOF's own minimum, Step 2 may not reach it: 2.8e-10 s past the
+        // minimum of a DOF on its last arcs, `calculate` failed with error_synchronization. It is
+        // probed, and left for the interval's end only where Step 2 fails.
+        const bool within_rounding = !b.blocks(t_sync);
+        // traj.profiles[i] is still the time-optimal profile (Step 2 has not run yet).
+        if (within_rounding &&
+            (std::abs(traj.min_durations[i] - t_sync) <= 1e-12 * std::max(1.0, t_sync) || step2_reaches(i, t_sync))) {
+          continue;
         }
+        if (!within_rounding && worth_probing(iv, t_sync, traj.profiles[i], in.target_position[i]) &&
+            reachable(i, t_sync)) {
+          b.intervals[k].begin = t_sync;  // reported as known: blocked, if at all, only after t_sync
+          continue;
+        }
+        t_sync = iv.end;
+        moved = true;
       }
     }
   }

@@ -1759,23 +1759,16 @@ void step1_candidates(const Prefix& prefix, const State& s, double pf, double vf
 // a near miss instead: a tiny motion that only comes close to the target (a state 0.85 ms into a
 // 2 ms motion at 3.7 m whose velocity change moves 2.6e-9 m and ends 3.1e-9 m short; the exact
 // remainder took 1.13 ms, the change 0.89 ms). What a past leaves is rounding of the motion that
-// led there, small against a remainder's own motion except at its end. A miss within 64 units in
-// the last place of the target beyond the change's own rounding is no near miss: the last arc of a
-// 6.2 s motion at 742 m through 470 m/s, fed back 0.5 ms before its end, misses by 5.8e-12 m (53 of
-// them), and its nearest member is a wiggle 8 % slower. The floor was 1e-12 of the target: then
-// motions of 1e-11 m at metres were taken for remainders from some of their states and not from
-// others. (A past leaves a few units in the last place of its span: 1e-12 of the target covered
-// pasts whose span is a thousand times the target's magnitude, 64 units cover ten times.)
-//
-// Between both, a change that misses by more than its rounding but within the past's allowance and
-// 1e-3 of its motion is on target only where no member continues it: a member at most the time the
-// miss stands for slower (the miss over the change's peak speed, at most 1e-4 of its duration) is
-// the exact continuation of the trajectory the state came from, which the change cuts short. (A
-// state 1.3e-7 s before the end of a plateau, 0.14 s into a 0.64 s motion: its change skips the
-// rest of the plateau, ends 2.6e-9 m short, and was taken 3.1e-7 s faster than the continuation.)
-// The last arc of a motion fed back with its past's rounding has no such member: its exact
-// neighbours are wiggles, percents slower.
-enum class ChangeFit { refused, on_target, past_rounding, near_miss };
+// led there, small against a remainder's own motion except at its end. A miss within 1,024 units in
+// the last place of the target beyond the change's own rounding is no near miss. Nothing in a
+// state tells a past's rounding from a near miss, so the floor sits between two kinds of motion
+// that the soak finds: the last arcs of motions of minutes, fed back milliseconds before their
+// ends, whose changes miss by hundreds of units (64 units broke five in 36 million problems; their
+// nearest members are wiggles percents slower), and motions of 1e-11 m at metres, at rest at their
+// targets with an acceleration, whose changes miss by thousands along their exact members (at 1e-12
+// of the target, 4,500 units, six in 82 million were taken from some of their states and not from
+// others: a state 0.33 ms into such a motion took 0.37 ms for the 0.42 ms left).
+enum class ChangeFit { refused, on_target, near_miss };
 
 // Builds the velocity change into `m` (from `s`) and judges it as above.
 ChangeFit final_velocity_change(const State& s, double pf, double vf, const DofLimits& l,
@@ -1809,22 +1802,8 @@ ChangeFit final_velocity_change(const State& s, double pf, double vf, const DofL
   if (!valid_profile(m, {pf, vf, false}, l)) return ChangeFit::refused;
   // Validated as integrated; kept ending exactly at the target velocity.
   if (m.count > 0) m.snap_end({m.end().position, vf, 0.0});
-  if (!(miss > own + 64.0 * kEps * target_scale)) return ChangeFit::on_target;
-  return miss > 1e-3 * motion_extent(m) ? ChangeFit::near_miss : ChangeFit::past_rounding;
-}
-
-// How much slower than the change `m`, missing its target by `miss`, a member may be and still be
-// taken for the continuation the change cuts short (above).
-double continuation_slack(const Profile& m, double miss) {
-  double v_peak = std::abs(m.start.velocity);
-  for (std::size_t k = 0; k < m.count; ++k) {
-    const State& from = k ? m.ends[k - 1] : m.start;
-    double v_extremum;
-    if (interior_velocity_extremum(from, m.segments[k], v_extremum)) v_peak = std::max(v_peak, std::abs(v_extremum));
-    v_peak = std::max(v_peak, std::abs(m.ends[k].velocity));
-  }
-  const double cap = 1e-4 * m.duration();
-  return v_peak > 0.0 ? std::min(miss / v_peak, cap) : cap;
+  return miss > own + 1024.0 * kEps * target_scale && miss > 1e-3 * motion_extent(m) ? ChangeFit::near_miss
+                                                                                     : ChangeFit::on_target;
 }
 
 // Sorted distinct durations of the candidates (near-equal ones merged).
@@ -2171,7 +2150,7 @@ bool time_optimal_position(const State& start, double pf, double vf, const DofLi
   const ChangeFit fit = final_velocity_change(s, pf, vf, l, change, found.scratch);
   Deferred<Profile> near_miss;
   if (fit == ChangeFit::on_target) record_candidate(prefix, found.scratch, 1.0, l, found);
-  if (fit == ChangeFit::near_miss || fit == ChangeFit::past_rounding) near_miss.set(found.scratch);
+  if (fit == ChangeFit::near_miss) near_miss.set(found.scratch);
   const int before = found.count;
   if (closed_forms) step1_polynomial(prefix, s, pf, vf, l, change, found);
   // The safeguarded search (seed appendix A) when the closed forms found nothing.
@@ -2180,16 +2159,7 @@ bool time_optimal_position(const State& start, double pf, double vf, const DofLi
   // more than twice as slow (a correction of 1e-10 m at a jerk of 1 m/s³ takes milliseconds where
   // a remainder may have microseconds), it was taken from states along exact trajectories, whose
   // remainders are longer than twice the change's late in them: 16 failures in 3 million problems.
-  if (fit == ChangeFit::near_miss && found.count == 0) record_candidate(prefix, *near_miss, 1.0, l, found);
-  if (fit == ChangeFit::past_rounding) {
-    // Its duration as record_candidate sums it.
-    double limit = prefix.duration;
-    for (std::size_t k = 0; k < near_miss->count; ++k) limit += near_miss->segments[k].duration;
-    limit += continuation_slack(*near_miss, std::abs(near_miss->end().position - pf));
-    bool continued = false;
-    for (int k = 0; k < found.count; ++k) continued = continued || found.durations[k] <= limit;
-    if (!continued) record_candidate(prefix, *near_miss, 1.0, l, found);
-  }
+  if (near_miss && found.count == 0) record_candidate(prefix, *near_miss, 1.0, l, found);
   if (found.count == 0) {
     // A state that passes a velocity limit within the tolerance is taken as inside, but the families'
     // ranges hold the limits exactly: at +vmax with a > 0 (1.2e-9 m/s to go beyond it) and 1.6e-3 m

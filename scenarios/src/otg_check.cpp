@@ -75,7 +75,7 @@ struct DofLimits {
 
 }  // namespace
 
-double first_unblocked_duration(const otg::Input& in, const otg::Trajectory& traj, double lower) {
+double first_unblocked_duration(const otg::Input& in, const otg::Trajectory& traj, double lower, bool strict) {
   double t = lower;
   for (bool moved = true; moved;) {
     moved = false;
@@ -84,7 +84,7 @@ double first_unblocked_duration(const otg::Input& in, const otg::Trajectory& tra
       const otg::BlockedIntervals& b = traj.blocked_intervals[i];
       for (std::size_t k = 0; k < b.count && k < b.intervals.size(); ++k) {
         // BlockedIntervals::blocks: a duration within rounding of a begin is not blocked.
-        if (b.blocks(t) && t > b.intervals[k].begin && t < b.intervals[k].end) {
+        if ((strict || b.blocks(t)) && t > b.intervals[k].begin && t < b.intervals[k].end) {
           t = b.intervals[k].end;
           moved = true;
         }
@@ -335,15 +335,17 @@ std::string check_trajectory(const otg::Input& in, const otg::Trajectory& traj, 
   if (o.check_time_optimal) {
     const double best = first_unblocked_duration(in, traj, lower);
     const double tol = o.time_tolerance * std::max(1.0, best);
+    const double strict = first_unblocked_duration(in, traj, lower, true);
     switch (in.synchronization) {
       case otg::Synchronization::time:
-        if (std::abs(dur - best) > tol) {
+        if (std::abs(dur - best) > tol && std::abs(dur - strict) > o.time_tolerance * std::max(1.0, strict)) {
           return fmt("duration %.17g is not the time-optimal synchronized duration %.17g", dur, best);
         }
         break;
       case otg::Synchronization::phase:
         if (dur < best - tol) return fmt("phase-synchronized duration %.17g beats the time-optimal %.17g", dur, best);
-        if (!inputs_collinear(in, nullptr, 1e-6) && std::abs(dur - best) > tol) {
+        if (!inputs_collinear(in, nullptr, 1e-6) && std::abs(dur - best) > tol &&
+            std::abs(dur - strict) > o.time_tolerance * std::max(1.0, strict)) {
           return fmt("phase synchronization not possible, but the duration %.17g is not the time-synchronized %.17g",
                      dur, best);
         }

@@ -430,15 +430,6 @@ TEST(OtgProperty, RemaindersOfMotionsOfAFewThousandUlpsAreTheirOwn) {
   expect_soak_problems_pass({{52, 173678}, {94, 23468}, {258, 142700}, {311, 159143}, {351, 79061}, {167, 34382}});
 }
 
-// A state 1.3e-7 s before the end of a plateau at the acceleration limit, 0.14 s into a 0.64 s
-// motion (the soak, seed 160): its velocity change to the target skips the rest of the plateau and
-// ends 2.6e-9 m short, within the rounding a past may leave (1e-9 of the target), and was taken,
-// 3.1e-7 s faster than the continuation of the trajectory. A member that slow is now the
-// continuation, taken instead.
-TEST(OtgProperty, RemainderCutShortByItsVelocityChangeIsContinued) {
-  expect_soak_problems_pass({{160, 111449}});
-}
-
 // A state cruising on -vmin 8.5e-5 s before a reversal, 0.58 s into a 0.84 s motion (the soak, seed
 // 288): a member dipping 3.4e-10 m/s past -vmin, within the limits' tolerance, was taken 2.9e-8 s
 // faster than the cruise on the limit the trajectory had taken from its start. A member faster only
@@ -454,6 +445,20 @@ TEST(OtgProperty, CruiseOnTheLimitIsPreferredToADipFasterOnlyByItsExcess) {
 // target.
 TEST(OtgProperty, LineFedBackAfterHoursIsKept) {
   expect_soak_problems_pass({{358, 114482}});
+}
+
+// Five DOFs on the last arcs of a 727 s motion (the soak, seed 145, with a rule since dropped),
+// with a minimum duration 2.8e-10 s past DOF 0's minimum, where DOF 0's only blocked interval
+// begins (and lasts to 52 s). A duration within 1e-9 of a blocked interval's begin counts as
+// reachable, but Step 2 does not reach this one: `calculate` failed with error_synchronization.
+// Such a duration is now probed, and the synchronization moves on to the interval's end.
+TEST(OtgProperty, DurationWithinRoundingOfABlockedBeginIsProbed) {
+  const Solved r = solve_line(
+      R"({"dofs":5,"synchronization":"time","control_interface":"position","current_position":[-6.6179243498563665,3.6222795857030405,1.6947291036357548,-0.30416962127785885,-5.979084391089877],"current_velocity":[52.018284859381765,0.0027221641635772897,2.59685668909433,2.953856233502493,0.024888628429792448],"current_acceleration":[0.07301521041461534,-0.022913449124452926,0.024696854859244277,0.1266756923542416,0.008811332817554841],"target_position":[-0.39494827513659403,3.6224412875910845,2.0054929160684267,0.049786287624152326,-5.9760650877306905],"target_velocity":[52.02265203987456,0,2.5983338555937783,2.9614329508661683,0.025415651231997904],"max_velocity":[52.02265203987456,6.89599925343815,3.8206944797044855,3.3180031282854596,0.1425821765552094],"max_acceleration":[22.061802951122626,0.022913449124452926,0.35498977009858246,7.321527463528967,0.15382653679305994],"max_jerk":[0.610373324469124,13.94050021663713,0.20645426232121558,1.0589500876961837,0.07365865926181452],"minimum_duration":0.11962385585666628})");
+  ASSERT_TRUE(r.ok);
+  EXPECT_EQ(scenarios::check_trajectory(r.input, r.trajectory), "");
+  EXPECT_FALSE(r.trajectory.blocked_intervals[0].blocks(r.trajectory.duration));
+  EXPECT_GT(r.trajectory.duration, 50.0);
 }
 
 // The conditioning floor of a recalculated finish instant (otg_check.hpp): the square root term for

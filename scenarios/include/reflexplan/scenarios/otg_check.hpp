@@ -36,8 +36,12 @@ struct CheckOptions {
 std::string check_trajectory(const otg::Input& input, const otg::Trajectory& trajectory,
                              const CheckOptions& options = {});
 
-/// The smallest duration >= lower that lies in no enabled DOF's blocked interval (s).
-double first_unblocked_duration(const otg::Input& input, const otg::Trajectory& trajectory, double lower);
+/// The smallest duration >= lower that lies in no enabled DOF's blocked interval (s). A duration
+/// within rounding of an interval's begin is not blocked (BlockedIntervals::blocks) unless `strict`:
+/// where the begin is an isolated solution (the DOF's own minimum, say), rounding decides whether
+/// Step 2 reaches such a duration, and both answers are time-optimal to rounding.
+double first_unblocked_duration(const otg::Input& input, const otg::Trajectory& trajectory, double lower,
+                                bool strict = false);
 
 /// True when the inputs allow phase synchronization (seed ch. 6): for the enabled DOFs, the
 /// position difference (position interface), current velocity, current acceleration and target
