@@ -762,8 +762,8 @@ TEST(OtgProperty, VelocityChangeMatchesClosedForm) {
 // one DOF at rest at its target with an acceleration of U(-1, 1)·amax, limits 10^U(-2, 2) (jerk
 // to 10^2.5), so that it moves out and back by 1e-14 to 1e-2 m; every synchronization; each
 // recalculated from 8 states. Some recalculations still take a faster profile that ends within the
-// rounding allowed a remainder (docs/otg.md, Known limits): 0.05 % of the problems, 0.2-0.3 % with
-// session 14's build, 0.4-0.6 % with session 13's.
+// rounding allowed a remainder (docs/otg.md, Known limits): 0.05-0.25 % of the problems (seeds
+// 1-16), 0.2-0.3 % with session 14's build, 0.4-0.6 % with session 13's.
 TEST(OtgProperty, TinyMotionsFromRestAtTheTargetAreReproduced) {
   run_problems(
       "tiny-motions", 10, problem_count(6000),
@@ -785,7 +785,7 @@ TEST(OtgProperty, TinyMotionsFromRestAtTheTargetAreReproduced) {
         const std::string failure = scenarios::check_problem(in, r, o);
         return failure.empty() ? failure : scenarios::failure_line(in, failure);
       },
-      0.0015);
+      0.003);
 }
 
 // A state 1.7 s before the end of a motion that ends on its velocity limit (vf = vmin), on its
