@@ -425,7 +425,7 @@ TEST(OtgProperty, NearMissesOfTinyMotionsAreNotTakenForRemainders) {
 // 1e-12 of the target that then made it on target (and a family member ending there on it), so a
 // state 0.33 ms into the motion took 0.37 ms for the remaining 0.42 ms of the exact member. A family
 // member must now end within 16 units in the last place of the positions it passes (plus 1e-11 of
-// its span), and a velocity change within its own rounding plus 64 of them, else it is a near miss.
+// its span), and a velocity change within its own rounding plus 1,024 of them, else it is a near miss.
 TEST(OtgProperty, RemaindersOfMotionsOfAFewThousandUlpsAreTheirOwn) {
   expect_soak_problems_pass({{52, 173678}, {94, 23468}, {258, 142700}, {311, 159143}, {351, 79061}, {167, 34382}});
 }
