@@ -430,6 +430,14 @@ TEST(OtgProperty, RemaindersOfMotionsOfAFewThousandUlpsAreTheirOwn) {
   expect_soak_problems_pass({{52, 173678}, {94, 23468}, {258, 142700}, {311, 159143}, {351, 79061}, {167, 34382}});
 }
 
+// The other side of that floor (the soak, session 15, with the floor at 64 units in the last place):
+// states 0.3-3 ms before the ends of motions of 8-730 s, whose velocity changes miss their targets
+// by hundreds of units, the rounding of their pasts; refused as near misses, they took exact
+// wiggles up to 0.36 ms slower.
+TEST(OtgProperty, LastArcsOfMotionsOfMinutesAreTheirRemainders) {
+  expect_soak_problems_pass({{110, 62317}, {138, 27413}, {168, 8510}, {175, 24740}, {190, 150560}});
+}
+
 // A state cruising on -vmin 8.5e-5 s before a reversal, 0.58 s into a 0.84 s motion (the soak, seed
 // 288): a member dipping 3.4e-10 m/s past -vmin, within the limits' tolerance, was taken 2.9e-8 s
 // faster than the cruise on the limit the trajectory had taken from its start. A member faster only
