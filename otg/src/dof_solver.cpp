@@ -1802,8 +1802,8 @@ ChangeFit final_velocity_change(const State& s, double pf, double vf, const DofL
   if (!valid_profile(m, {pf, vf, false}, l)) return ChangeFit::refused;
   // Validated as integrated; kept ending exactly at the target velocity.
   if (m.count > 0) m.snap_end({m.end().position, vf, 0.0});
-  return miss > own + 1024.0 * kEps * target_scale && miss > 1e-3 * motion_extent(m) ? ChangeFit::near_miss
-                                                                                     : ChangeFit::on_target;
+  const double floor = change.t1 < 0.01 * T ? 1e-12 * target_scale : 1024.0 * kEps * target_scale;
+  return miss > own + floor && miss > 1e-3 * motion_extent(m) ? ChangeFit::near_miss : ChangeFit::on_target;
 }
 
 // Sorted distinct durations of the candidates (near-equal ones merged).

@@ -509,6 +509,24 @@ otg::Input mirrored(const otg::Input& in) {
   return m;
 }
 
+double position_resolution_time(const otg::Profile& p) {
+  double v_peak = std::abs(p.start.velocity), magnitude = std::max(1.0, std::abs(p.start.position));
+  for (std::size_t k = 0; k < p.count; ++k) {
+    const otg::State& from = k ? p.ends[k - 1] : p.start;
+    const otg::Segment& seg = p.segments[k];
+    // The velocity extremum inside the segment, where the acceleration crosses zero.
+    if (seg.jerk != 0.0) {
+      const double t = -from.acceleration / seg.jerk;
+      if (t > 0.0 && t < seg.duration) {
+        v_peak = std::max(v_peak, std::abs(from.velocity - from.acceleration * from.acceleration / (2.0 * seg.jerk)));
+      }
+    }
+    v_peak = std::max(v_peak, std::abs(p.ends[k].velocity));
+    magnitude = std::max(magnitude, std::abs(p.ends[k].position));
+  }
+  return v_peak > 0.0 ? 4.0 * std::numeric_limits<double>::epsilon() * magnitude / v_peak : 0.0;
+}
+
 double recalculation_time_floor(const otg::Input& in, const otg::Trajectory& traj) {
   constexpr double eps = std::numeric_limits<double>::epsilon();
   const double T = traj.duration;
@@ -525,22 +543,7 @@ double recalculation_time_floor(const otg::Input& in, const otg::Trajectory& tra
       sets_duration = sets_duration || std::abs(blocked.intervals[k].end - T) <= 1e-9 * std::max(1.0, T);
     }
     if (!sets_duration) continue;
-    const otg::Profile& p = traj.profiles[i];
-    double v_peak = std::abs(p.start.velocity), magnitude = std::max(1.0, std::abs(p.start.position));
-    for (std::size_t k = 0; k < p.count; ++k) {
-      const otg::State& from = k ? p.ends[k - 1] : p.start;
-      const otg::Segment& seg = p.segments[k];
-      // The velocity extremum inside the segment, where the acceleration crosses zero.
-      if (seg.jerk != 0.0) {
-        const double t = -from.acceleration / seg.jerk;
-        if (t > 0.0 && t < seg.duration) {
-          v_peak = std::max(v_peak, std::abs(from.velocity - from.acceleration * from.acceleration / (2.0 * seg.jerk)));
-        }
-      }
-      v_peak = std::max(v_peak, std::abs(p.ends[k].velocity));
-      magnitude = std::max(magnitude, std::abs(p.ends[k].position));
-    }
-    if (v_peak > 0.0) floor = std::max(floor, 4.0 * eps * magnitude / v_peak);
+    floor = std::max(floor, position_resolution_time(traj.profiles[i]));
   }
   return floor;
 }

@@ -169,7 +169,11 @@ std::string check_problem(const otg::Input& in, Random& random, const PropertyOp
       auto acceleration_at = [](const otg::State& s, double, double limit, double tol) {
         return std::abs(s.acceleration - limit) <= tol;
       };
+      // And both durations are known only to the time the motion takes to cross its positions'
+      // rounding (a target velocity of 1.1e-8 m/s at 2.13 m, reached by a dip of 1.3e-12 m:
+      // 1.8e-7 s, where both problems' exact members were 2.4e-8 s apart).
       const double allowed =
+          std::max(position_resolution_time(forward), position_resolution_time(backward)) +
           o.check.time_tolerance * std::max(1.0, md) +
           md * (gain(vmax, velocity_at) + gain(vmin, velocity_at) + gain(in.max_acceleration[i], acceleration_at) +
                 gain(in.min_acceleration_of(i), acceleration_at));

@@ -60,6 +60,12 @@ bool bit_identical(const otg::Trajectory& a, const otg::Trajectory& b);
 /// directional limits swapped). The mirrored problem has the same durations.
 otg::Input mirrored(const otg::Input& input);
 
+/// The time (s) a DOF following `profile` needs to move across the rounding of its positions: a
+/// few units in their last place over its peak speed, 4·eps·P/v_peak with P the largest position
+/// magnitude along the profile (at least 1); 0 for a profile that does not move. Its duration is
+/// known no better than that.
+double position_resolution_time(const otg::Profile& profile);
+
 /// The conditioning floor (s) of a recalculated finish instant, the larger of two terms:
 /// - a state on a trajectory is known to rounding (its velocity to about eps·V), and where arcs of
 ///   the remaining profile end together the remaining time depends on the square root of that
@@ -67,10 +73,10 @@ otg::Input mirrored(const otg::Input& input);
 ///   jerk limit;
 /// - positions are known to a few units in the last place, and a DOF that moves at speeds up to
 ///   v_peak needs about that rounding over v_peak to move across it, so the instant at which it
-///   reaches its target is known no better: 4·eps·P/v_peak over the DOFs that set the duration
-///   (their minimum duration or a blocked interval ends at it), P the largest position magnitude
-///   along the DOF's profile (at least 1). It matters only for motions of a few thousand units in
-///   the last place of their positions (1e-12 m at metres); for the rest it is below the first.
+///   reaches its target is known no better: position_resolution_time over the DOFs that set the
+///   duration (their minimum duration or a blocked interval ends at it). It matters only for
+///   motions of a few thousand units in the last place of their positions (1e-12 m at metres); for
+///   the rest it is below the first.
 double recalculation_time_floor(const otg::Input& input, const otg::Trajectory& trajectory);
 
 }  // namespace reflexplan::scenarios
