@@ -1760,14 +1760,17 @@ void step1_candidates(const Prefix& prefix, const State& s, double pf, double vf
 // 2 ms motion at 3.7 m whose velocity change moves 2.6e-9 m and ends 3.1e-9 m short; the exact
 // remainder took 1.13 ms, the change 0.89 ms). What a past leaves is rounding of the motion that
 // led there, small against a remainder's own motion except at its end. A miss within 1,024 units in
-// the last place of the target beyond the change's own rounding is no near miss. Nothing in a
-// state tells a past's rounding from a near miss, so the floor sits between two kinds of motion
-// that the soak finds: the last arcs of motions of minutes, fed back milliseconds before their
-// ends, whose changes miss by hundreds of units (64 units broke five in 36 million problems; their
-// nearest members are wiggles percents slower), and motions of 1e-11 m at metres, at rest at their
-// targets with an acceleration, whose changes miss by thousands along their exact members (at 1e-12
-// of the target, 4,500 units, six in 82 million were taken from some of their states and not from
-// others: a state 0.33 ms into such a motion took 0.37 ms for the 0.42 ms left).
+// the last place of the target beyond the change's own rounding is no near miss, and for a change
+// that is (to 1 %) its own last descent, a state on the last arcs of a motion, none within 1e-12 of
+// the target. Nothing in a state tells a past's rounding from a near miss, so the floors sit
+// between two kinds of motion that the soak finds: the last arcs of motions of minutes, fed back
+// milliseconds before their ends, whose changes miss by hundreds and thousands of units (64 units
+// broke five in 36 million problems, 1,024 one more, a last arc 2,300 units off: refused, it took
+// a wiggle 5 % slower and the synchronization 30 s instead of 2.4 ms); and motions of 1e-11 m at
+// metres, at rest at their targets with an acceleration, whose changes from states along their
+// exact members rise to their peaks first (at 1e-12 of the target, 4,500 units, six in 82 million
+// were taken from some of their states and not from others: a state 0.33 ms into such a motion
+// took 0.37 ms for the 0.42 ms left).
 enum class ChangeFit { refused, on_target, near_miss };
 
 // Builds the velocity change into `m` (from `s`) and judges it as above.

@@ -425,17 +425,22 @@ TEST(OtgProperty, NearMissesOfTinyMotionsAreNotTakenForRemainders) {
 // 1e-12 of the target that then made it on target (and a family member ending there on it), so a
 // state 0.33 ms into the motion took 0.37 ms for the remaining 0.42 ms of the exact member. A family
 // member must now end within 16 units in the last place of the positions it passes (plus 1e-11 of
-// its span), and a velocity change within its own rounding plus 1,024 of them, else it is a near miss.
+// its span), and a velocity change that rises to a peak first within its own rounding plus 1,024 of
+// them, else it is a near miss. Seed 240 (session 15): a target velocity of 1.1e-8 m/s at 2.13 m,
+// whose forward and time-reversed exact members are 2.4e-8 s apart, within what the positions
+// resolve (the reversal check's floor, 1.8e-7 s).
 TEST(OtgProperty, RemaindersOfMotionsOfAFewThousandUlpsAreTheirOwn) {
-  expect_soak_problems_pass({{52, 173678}, {94, 23468}, {258, 142700}, {311, 159143}, {351, 79061}, {167, 34382}});
+  expect_soak_problems_pass(
+      {{52, 173678}, {94, 23468}, {258, 142700}, {311, 159143}, {351, 79061}, {167, 34382}, {240, 190673}});
 }
 
-// The other side of that floor (the soak, session 15, with the floor at 64 units in the last place):
-// states 0.3-3 ms before the ends of motions of 8-730 s, whose velocity changes miss their targets
-// by hundreds of units, the rounding of their pasts; refused as near misses, they took exact
-// wiggles up to 0.36 ms slower.
+// The other side of that floor (the soak, session 15, with the floor at 64 units in the last place,
+// and seed 319 at 1,024): states 0.3-3 ms before the ends of motions of 8-730 s, whose velocity
+// changes miss their targets by hundreds to thousands of units, the rounding of their pasts;
+// refused as near misses, they took exact wiggles up to 0.36 ms slower (seed 319: its wiggle put
+// the synchronization into other DOFs' blocked intervals, 30 s instead of 2.4 ms).
 TEST(OtgProperty, LastArcsOfMotionsOfMinutesAreTheirRemainders) {
-  expect_soak_problems_pass({{110, 62317}, {138, 27413}, {168, 8510}, {175, 24740}, {190, 150560}});
+  expect_soak_problems_pass({{110, 62317}, {138, 27413}, {168, 8510}, {175, 24740}, {190, 150560}, {319, 15704}});
 }
 
 // A state cruising on -vmin 8.5e-5 s before a reversal, 0.58 s into a 0.84 s motion (the soak, seed
