@@ -775,7 +775,7 @@ TEST(OtgProperty, VelocityChangeMatchesClosedForm) {
 // one DOF at rest at its target with an acceleration of U(-1, 1)·amax, limits 10^U(-2, 2) (jerk
 // to 10^2.5), so that it moves out and back by 1e-14 to 1e-2 m; every synchronization; each
 // recalculated from 8 states. Some recalculations still take a faster profile that ends within the
-// rounding allowed a remainder (docs/otg.md, Known limits): 0.05-0.25 % of the problems (seeds
+// rounding allowed a remainder (docs/otg.md, Known limits): 0.03-0.25 % of the problems (seeds
 // 1-16), 0.2-0.3 % with session 14's build, 0.4-0.6 % with session 13's.
 TEST(OtgProperty, TinyMotionsFromRestAtTheTargetAreReproduced) {
   run_problems(
