@@ -347,17 +347,20 @@ Result calculate(const Input& in, Trajectory& traj, std::string* reason) {
 
   // The synchronization time: the smallest duration >= every minimum that no DOF blocks, where a
   // blocked duration worth probing (see worth_probing) is blocked only if Step 2 fails there.
-  auto reachable = [&](std::size_t i, double T) {
-    if (velocity_interface) return false;
-    Profile probe;
-    return detail::fixed_time_position(state_of(in, i), in.target_position[i], in.target_velocity[i], limits_of(in, i),
-                                       T, probe);
+  // Step 2 for DOF i at duration T, into `out`.
+  auto step2 = [&](std::size_t i, double T, Profile& out) {
+    const State s = state_of(in, i);
+    const DofLimits l = limits_of(in, i);
+    return velocity_interface ? detail::fixed_time_velocity(s, in.target_velocity[i], l, T, out)
+                              : detail::fixed_time_position(s, in.target_position[i], in.target_velocity[i], l, T, out);
   };
   auto step2_reaches = [&](std::size_t i, double T) {
     Profile probe;
-    return velocity_interface
-               ? detail::fixed_time_velocity(state_of(in, i), in.target_velocity[i], limits_of(in, i), T, probe)
-               : reachable(i, T);
+    return step2(i, T, probe);
+  };
+  // A DOF whose own minimum is the synchronized duration to rounding keeps its time-optimal profile.
+  auto at_own_minimum = [&](std::size_t i, double T) {
+    return std::abs(traj.min_durations[i] - T) <= 1e-12 * std::max(1.0, T);
   };
   for (bool moved = true; moved;) {
     moved = false;
@@ -372,12 +375,9 @@ Result calculate(const Input& in, Trajectory& traj, std::string* reason) {
         // probed, and left for the interval's end only where Step 2 fails.
         const bool within_rounding = !b.blocks(t_sync);
         // traj.profiles[i] is still the time-optimal profile (Step 2 has not run yet).
-        if (within_rounding &&
-            (std::abs(traj.min_durations[i] - t_sync) <= 1e-12 * std::max(1.0, t_sync) || step2_reaches(i, t_sync))) {
-          continue;
-        }
-        if (!within_rounding && worth_probing(iv, t_sync, traj.profiles[i], in.target_position[i]) &&
-            reachable(i, t_sync)) {
+        if (within_rounding && (at_own_minimum(i, t_sync) || step2_reaches(i, t_sync))) continue;
+        if (!within_rounding && !velocity_interface &&
+            worth_probing(iv, t_sync, traj.profiles[i], in.target_position[i]) && step2_reaches(i, t_sync)) {
           b.intervals[k].begin = t_sync;  // reported as known: blocked, if at all, only after t_sync
           continue;
         }
@@ -401,19 +401,12 @@ Result calculate(const Input& in, Trajectory& traj, std::string* reason) {
   traj.phase_synchronized = in.synchronization == Synchronization::phase && trivial_line;
   traj.duration = t_sync;
   for (std::size_t i = 0; i < n; ++i) {
-    const State s = state_of(in, i);
     if (!in.enabled[i]) {
-      hold_acceleration(s, t_sync, traj.profiles[i]);
+      hold_acceleration(state_of(in, i), t_sync, traj.profiles[i]);
       continue;
     }
-    // A DOF whose own minimum is the synchronized duration to rounding keeps its time-optimal profile.
-    if (std::abs(traj.min_durations[i] - t_sync) <= 1e-12 * std::max(1.0, t_sync)) continue;
-    const DofLimits l = limits_of(in, i);
-    const bool ok =
-        velocity_interface
-            ? detail::fixed_time_velocity(s, in.target_velocity[i], l, t_sync, traj.profiles[i])
-            : detail::fixed_time_position(s, in.target_position[i], in.target_velocity[i], l, t_sync, traj.profiles[i]);
-    if (!ok) {
+    if (at_own_minimum(i, t_sync)) continue;
+    if (!step2(i, t_sync, traj.profiles[i])) {
       set_reason(reason, "no profile of the synchronized duration", i);
       return Result::error_synchronization;
     }

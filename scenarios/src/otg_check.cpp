@@ -335,17 +335,18 @@ std::string check_trajectory(const otg::Input& in, const otg::Trajectory& traj, 
   if (o.check_time_optimal) {
     const double best = first_unblocked_duration(in, traj, lower);
     const double tol = o.time_tolerance * std::max(1.0, best);
+    // Or the strict one, where rounding of a begin decided (first_unblocked_duration).
     const double strict = first_unblocked_duration(in, traj, lower, true);
+    const bool neither = std::abs(dur - best) > tol && std::abs(dur - strict) > o.time_tolerance * scale(strict);
     switch (in.synchronization) {
       case otg::Synchronization::time:
-        if (std::abs(dur - best) > tol && std::abs(dur - strict) > o.time_tolerance * std::max(1.0, strict)) {
+        if (neither) {
           return fmt("duration %.17g is not the time-optimal synchronized duration %.17g", dur, best);
         }
         break;
       case otg::Synchronization::phase:
         if (dur < best - tol) return fmt("phase-synchronized duration %.17g beats the time-optimal %.17g", dur, best);
-        if (!inputs_collinear(in, nullptr, 1e-6) && std::abs(dur - best) > tol &&
-            std::abs(dur - strict) > o.time_tolerance * std::max(1.0, strict)) {
+        if (!inputs_collinear(in, nullptr, 1e-6) && neither) {
           return fmt("phase synchronization not possible, but the duration %.17g is not the time-synchronized %.17g",
                      dur, best);
         }
@@ -510,7 +511,7 @@ otg::Input mirrored(const otg::Input& in) {
 }
 
 double position_resolution_time(const otg::Profile& p) {
-  double v_peak = std::abs(p.start.velocity), magnitude = std::max(1.0, std::abs(p.start.position));
+  double v_peak = std::abs(p.start.velocity), magnitude = scale(p.start.position);
   for (std::size_t k = 0; k < p.count; ++k) {
     const otg::State& from = k ? p.ends[k - 1] : p.start;
     const otg::Segment& seg = p.segments[k];

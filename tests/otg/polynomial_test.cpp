@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "reflexplan/otg/profile.hpp"
+#include "reflexplan/scenarios/otg_check.hpp"
 #include "reflexplan/scenarios/otg_random.hpp"
 #include "support/seed.hpp"
 #include "test_support.hpp"
@@ -259,10 +260,8 @@ TEST(OtgClosedForms, ZeroPeakMembersAgreeWithTheSearch) {
     const double t = reference.duration();
     // To 1e-12, or to what doubles resolve: the second case moves 6e-12 m at 1.35 m, at up to
     // 7.4e-8 m/s, so one unit in the last place of its positions is 3e-9 s of its duration.
-    double v_peak = std::abs(reference.start.velocity);
-    for (std::size_t k = 0; k < reference.count; ++k) v_peak = std::max(v_peak, std::abs(reference.ends[k].velocity));
-    const double resolved = 4.0 * kEps * std::max(1.0, std::abs(c.pf)) / v_peak;
-    EXPECT_NEAR(fast.duration(), t, std::max(1e-12 * t, resolved)) << "start p " << c.s.position;
+    EXPECT_NEAR(fast.duration(), t, std::max(1e-12 * t, reflexplan::scenarios::position_resolution_time(reference)))
+        << "start p " << c.s.position;
     if (!c.compare_blocked) continue;
     ASSERT_EQ(b_fast.count, b_reference.count) << "start p " << c.s.position;
     for (std::size_t m = 0; m < b_fast.count; ++m) {
