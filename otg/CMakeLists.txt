@@ -14,3 +14,8 @@ target_compile_features(reflexplan_otg PUBLIC cxx_std_20)
 # flags, so comparisons and selects may be scheduled freely. Neither permits reassociation or
 # contraction: the results are the same bits.
 target_compile_options(reflexplan_otg PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-math-errno -fno-trapping-math>)
+# The solver is scalar arithmetic on short dependency chains; GCC's -O3 SLP vectorizer packs pairs
+# of them into SSE registers and unpacks them again, which costs more than it saves: without it,
+# calculate takes 3-4 % less time at 1, 3 and 7 DOF (otg_bench, session 16; turning off the loop
+# vectorizer as well made 1 DOF slower), with the same bits (it never reassociates).
+target_compile_options(reflexplan_otg PRIVATE $<$<CXX_COMPILER_ID:GNU>:-fno-tree-slp-vectorize>)
