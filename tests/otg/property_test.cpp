@@ -460,6 +460,14 @@ TEST(OtgProperty, LineFedBackAfterHoursIsKept) {
   expect_soak_problems_pass({{358, 114482}});
 }
 
+// Velocity-interface problems whose Variant B brake, from amin at a jerk of 0.02 m/s³, swings a
+// DOF's velocity through 1.8e6 m/s over hours (the soak, seeds 287 and 299). States on the last
+// arcs carry 1.6e-9 m/s of that swing's rounding, which the remainder took for a velocity change:
+// a recalculation from 99.5 s before the end took 0.6 ms longer.
+TEST(OtgProperty, LastArcsAfterAVelocitySwingOfMegametresPerSecondAreTheirRemainders) {
+  expect_soak_problems_pass({{287, 173276}, {299, 75224}});
+}
+
 // Five DOFs on the last arcs of a 727 s motion (the soak, seed 145, with a rule since dropped),
 // with a minimum duration 2.8e-10 s past DOF 0's minimum, where DOF 0's only blocked interval
 // begins (and lasts to 52 s). A duration within 1e-9 of a blocked interval's begin counts as
