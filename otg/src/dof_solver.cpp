@@ -521,10 +521,10 @@ double velocity_excess(const Profile& p, std::size_t first, const DofLimits& l) 
 // velocity limits, and what a full acceleration arc adds, e.g. the overshoot of a Variant B start
 // at a limit), but never more than 1e-9 of the target (a tenth of the accuracy), so that a
 // small, real velocity change under a large acceleration limit and a small jerk is not taken for it
-// — except for the few units in the last place of those velocities themselves where they are
-// larger, up to 4e-9 of the target: a Variant B brake from amin = -265 m/s² at a jerk of 0.02 m/s³
-// swings through 1.8e6 m/s over hours, and its last arcs carry 1.6e-9 m/s of it (2 ulps), which a
-// recalculation took for a change of 0.6 ms.
+// — except for the rounding of those velocities themselves, 4·eps of them, where that is larger, up
+// to 4e-9 of the target: a Variant B brake from amin = -265 m/s² at a jerk of 0.02 m/s³ (amin²/J =
+// 3.5e6 m/s) swings through 1.8e6 m/s over hours, and its last arcs carry 1.6e-9 m/s of it, which a
+// recalculation took for a change of 0.6 ms (soak seeds 287 and 299).
 bool within_past_rounding(double difference, double v, double vt, double a, const DofLimits& l) {
   const double past = std::max({l.vmax, -l.vmin, l.amax * l.amax / l.jerk, l.amin * l.amin / l.jerk});
   const double scale = std::abs(v) + std::abs(vt) + a * a / l.jerk + past;

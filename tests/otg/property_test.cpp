@@ -461,9 +461,9 @@ TEST(OtgProperty, LineFedBackAfterHoursIsKept) {
 }
 
 // Velocity-interface problems whose Variant B brake, from amin at a jerk of 0.02 m/s³, swings a
-// DOF's velocity through 1.8e6 m/s over hours (the soak, seeds 287 and 299). States on the last
-// arcs carry 1.6e-9 m/s of that swing's rounding, which the remainder took for a velocity change:
-// a recalculation from 99.5 s before the end took 0.6 ms longer.
+// DOF's velocity through 1.5e6-2.1e6 m/s over hours (the soak, seeds 287 and 299). States on the
+// last arcs carry 1.6e-9 m/s of that swing's rounding, which the remainder took for a velocity
+// change: recalculations 99 s and 36 s before the end took 0.5-0.6 ms longer.
 TEST(OtgProperty, LastArcsAfterAVelocitySwingOfMegametresPerSecondAreTheirRemainders) {
   expect_soak_problems_pass({{287, 173276}, {299, 75224}});
 }
