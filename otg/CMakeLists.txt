@@ -16,7 +16,7 @@ target_compile_features(reflexplan_otg PUBLIC cxx_std_20)
 target_compile_options(reflexplan_otg PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-math-errno -fno-trapping-math>)
 # The solver is scalar arithmetic on short dependency chains; GCC's -O3 SLP vectorizer packs pairs
 # of them into SSE registers and unpacks them again, which costs more than it saves: without it,
-# calculate takes 1-3 % less time per call and 5-7 % less per problem at 1, 3 and 7 DOF (otg_bench,
+# calculate takes 1-3 % less time per call and 5-8 % less per problem at 1, 3 and 7 DOF (otg_bench,
 # session 16; turning off the loop vectorizer as well made 1 DOF slower), with the same bits (it
 # never reassociates).
 target_compile_options(reflexplan_otg PRIVATE $<$<CXX_COMPILER_ID:GNU>:-fno-tree-slp-vectorize>)
