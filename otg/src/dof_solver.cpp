@@ -756,10 +756,8 @@ State brake(const State& s0, const DofLimits& l, Profile& p, BrakeFor what) {
   const double rounding = 1e-12 * (std::abs(v) + a * a / (2.0 * J));
   const double slack = what == BrakeFor::velocity ? 1.0 : 0.0;
   const double beyond_hi = slack * limit_tolerance(l.vmax), beyond_lo = slack * limit_tolerance(l.vmin);
-  // Evaluated in full (| and &, not || and &&): the sign of a is a coin flip to the branch predictor,
-  // and almost every state brakes for neither.
-  const bool over = (v > l.vmax + beyond_hi) | ((a > 0) & (v_zero > l.vmax + std::max(rounding, beyond_hi)));
-  const bool under = (v < l.vmin - beyond_lo) | ((a < 0) & (v_zero < l.vmin - std::max(rounding, beyond_lo)));
+  const bool over = v > l.vmax + beyond_hi || (a > 0 && v_zero > l.vmax + std::max(rounding, beyond_hi));
+  const bool under = v < l.vmin - beyond_lo || (a < 0 && v_zero < l.vmin - std::max(rounding, beyond_lo));
   // When both hold (above vmax but heading below vmin), the downward violation is the one to fight:
   // the velocity comes back below vmax by itself.
   if (under && (a < 0 || !over)) return velocity_brake(s0, -1.0);
