@@ -15,9 +15,7 @@
 
 #include <algorithm>
 #include <array>
-#include <bit>
 #include <cmath>
-#include <cstdint>
 #include <limits>
 #include <new>
 #include <utility>
@@ -27,13 +25,6 @@ namespace reflexplan::otg::detail {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-// x where `keep`, else +0, without a branch: GCC compiles a ?: of doubles to a jump, which costs
-// more where the condition is the input's (the signs of a segment's acceleration and jerk) and
-// mispredicted on about every other call.
-[[gnu::always_inline]] inline double select_or_zero(bool keep, double x) {
-  return std::bit_cast<double>(std::bit_cast<std::uint64_t>(x) & (std::uint64_t{0} - std::uint64_t{keep}));
-}
 
 // ---------------------------------------------------------------------------------------------
 // Tolerances. Limits are checked to 1e-9 relative, final states as the issue demands.
@@ -460,12 +451,9 @@ bool valid_profile(const Profile& p, const Target& target, const DofLimits& l, b
     const Segment& seg = p.segments[k];
     if (!(seg.duration >= 0.0) || !std::isfinite(seg.duration)) return false;
     if (std::abs(seg.jerk) > jerk_most) return false;
-    // Velocity extremum inside the segment, where the acceleration crosses zero. Computed without
-    // branching on the signs (those branches are the solver's most mispredicted): where there is
-    // none inside, t is 0 and the start's velocity, already checked, is checked again.
-    const double tz = -s.acceleration / seg.jerk;  // NaN or infinite without jerk: not inside
-    const double t_extremum = select_or_zero((tz > 0.0) & (tz < seg.duration), tz);
-    if (!velocity_ok(s.velocity + t_extremum * (s.acceleration + t_extremum * seg.jerk / 2.0))) return false;
+    // Velocity extremum inside the segment, where the acceleration crosses zero.
+    double v_extremum;
+    if (interior_velocity_extremum(s, seg, v_extremum) && !velocity_ok(v_extremum)) return false;
     const State e = integrate(s, seg.jerk, seg.duration);
     const State& stored = p.ends[k];
     if (scaled) {
