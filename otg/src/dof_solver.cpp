@@ -956,6 +956,98 @@ bool family_vel(const Step1Context& c, Profile& out, double* cruise_distance = n
   return true;
 }
 
+// The rounding of a member's end position relative to the target: that of the positions themselves.
+double end_rounding(const Step1Context& c) {
+  return 2.0 * kEps * (std::abs(c.pf) + std::abs(c.s.position));
+}
+
+// The chain of a direction with one member, by its velocity peak. Every member of NONE, ACC0, ACC1
+// and ACC0_ACC1 whose acceleration comes back to zero at its velocity peak vp is the time-optimal
+// velocity change to (vp, 0) followed by the one from there to (vf, 0), vp in [max(v_natural, vf),
+// vmax] (see DirectionBound::one_member); at vmax it is VEL's without the cruise. Its end E(vp) has
+// the slope vp·(1/P1 + 1/P2) + (P1 + P2)/(2J), P1 and P2 the changes' peak accelerations (their
+// limits where they hold one), and where the direction has one member E rises through the target
+// once. So that member is the root of E(vp) = pf: Halley steps from vmax, kept in a bracket, take
+// 4.9 evaluations of two closed-form velocity changes in the `ruckig` family, where the families'
+// own searches (the cruise's test, NONE's chain search, the fits with plateaus) took twice the time.
+struct PeakChainMember {
+  VelocityChange rise, descent;
+  double residual;  // end position - pf (m)
+};
+
+// Positions relative to the start (dp = pf - p0), for the conditioning of the residual.
+PeakChainMember peak_chain_member(const Step1Context& c, double dp, double vp) {
+  PeakChainMember m{velocity_change(c.s.velocity, c.s.acceleration, vp, c.l), velocity_change(vp, 0.0, c.vf, c.l), 0.0};
+  const State top = apply({0.0, c.s.velocity, c.s.acceleration}, m.rise);
+  m.residual = apply({top.position, vp, 0.0}, m.descent).position - dp;
+  return m;
+}
+
+enum class PeakChain {
+  member,  // the chain's member, built into `out` (not yet validated)
+  cruise,  // VEL's member (as family_vel builds it) in `out`: the target lies beyond the chain's end
+  other,   // next to its end, or before the chain (a first arc that stays below zero acceleration,
+           // from a0 < 0): the families decide
+};
+
+// `residual_lo` is the end of the time-optimal change to vf relative to the target; the cruise's
+// distance goes to `cruise` with PeakChain::cruise.
+PeakChain peak_chain(const Step1Context& c, double near, double residual_lo, Profile& out, double& cruise) {
+  const double J = c.l.jerk, a0 = c.s.acceleration, dp = c.pf - c.s.position;
+  double lo = std::max(natural_velocity(c.s.velocity, a0, a0 * a0 / J), c.vf), hi = c.l.vmax;
+  if (!(lo < hi)) return PeakChain::other;
+  double vp = hi;
+  // At vmax, in the start's coordinates as family_vel computes it: where the target lies beyond,
+  // VEL's member is this one with its cruise.
+  PeakChainMember m{velocity_change(c.s.velocity, a0, hi, c.l), velocity_change(hi, 0.0, c.vf, c.l), 0.0};
+  const State top = apply(c.s, m.rise);
+  m.residual = apply({top.position, hi, 0.0}, m.descent).position - c.pf;
+  if (!std::isfinite(m.residual)) return PeakChain::other;
+  if (m.residual <= 0.0 && !(c.vf >= 0.0 && top.position > c.pf)) {
+    cruise = -m.residual;
+    out.reset(c.s);
+    push(out, m.rise, hi);
+    out.push(cruise / hi, 0.0);
+    push(out, m.descent, c.vf);
+    return PeakChain::cruise;
+  }
+  if (m.residual <= near) return PeakChain::other;
+  // The chain begins with the time-optimal change to vf itself (the rise to vf alone, or the arc to
+  // zero acceleration and the descent), except from a0 < 0 with vf below v_natural, where it begins
+  // with NONE's member whose peak is zero: a target at or before its start is not on it.
+  if (a0 < 0.0 && lo > c.vf) residual_lo = peak_chain_member(c, dp, lo).residual;
+  if (!(residual_lo < -near)) return PeakChain::other;
+  const double exact = end_rounding(c);
+  PeakChainMember best = m;
+  double vp_best = vp;
+  for (int it = 0; it < 24 && std::abs(m.residual) > exact; ++it) {
+    (m.residual > 0.0 ? hi : lo) = vp;
+    double slope = 0.0, curvature = 0.0;
+    for (const VelocityChange* v : {&m.rise, &m.descent}) {
+      const double P = std::abs(v->peak);
+      slope += vp / P + P / (2.0 * J);
+      // Without a plateau P = sqrt(J·|Δv| + ...) moves with vp: P' = J/(2P).
+      curvature += v->t2 > 0.0 ? 1.0 / P : 1.25 / P - vp * J / (2.0 * P * P * P);
+    }
+    double step = m.residual / slope;
+    const double denominator = 2.0 * slope * slope - m.residual * curvature;
+    if (std::isfinite(curvature) && denominator > 0.0) step = 2.0 * m.residual * slope / denominator;
+    double next = vp - step;
+    // (A change of zero duration at vp, P = 0, gives no slope: bisected.)
+    if (!(next > lo && next < hi) || !std::isfinite(slope)) next = 0.5 * (lo + hi);
+    // Converged to what vp resolves (the residual's own rounding may stay above `exact`).
+    if (next == vp || !(std::abs(next - vp) > 2.0 * kEps * std::abs(vp)) || !(hi - lo > 4.0 * kEps * std::abs(hi)))
+      break;
+    vp = next;
+    m = peak_chain_member(c, dp, vp);
+    if (std::abs(m.residual) < std::abs(best.residual)) best = m, vp_best = vp;
+  }
+  out.reset(c.s);
+  push(out, best.rise, vp_best);
+  push(out, best.descent, c.vf);
+  return PeakChain::member;
+}
+
 // Records a validated member (built in coordinates mirrored by d, after `prefix`) as a candidate: the
 // profile in original coordinates (the brake prefix, then the member) is assembled only when it is the
 // fastest so far.
@@ -1154,10 +1246,6 @@ struct Polished {
   double x, f;
 };
 
-// The rounding of a member's end position relative to the target: that of the positions themselves.
-double end_rounding(const Step1Context& c) {
-  return 2.0 * kEps * (std::abs(c.pf) + std::abs(c.s.position));
-}
 
 // Secant steps on the family's own residual g from the polynomial's root x0 within [lo, hi]: the
 // coefficients carry rounding (and, for NONE, come from the product of both branches), the residual
@@ -1498,10 +1586,19 @@ void step1_polynomial(const Prefix& prefix, const State& s, double pf, double vf
       return found.count > before;
     };
     if (unique) {
-      // The cruise first: a member of any other family ends short of the cruise's start, so a cruise
-      // well beyond the validation's tolerance leaves them none.
+      // The member on the chain by its velocity peak (peak_chain); the families where it is not there.
+      const double near = 1e-7 * (1.0 + std::abs(c.pf) + std::abs(c.s.position));
       double cruise = 0.0;
-      if (solve_vel(&cruise) && cruise > 1e-7 * (1.0 + std::abs(c.pf) + std::abs(c.s.position))) continue;
+      const PeakChain chain = peak_chain(c, near, d * (change.plain_end.position - pf), m, cruise);
+      if (chain != PeakChain::other) add_candidate(prefix, m, d, target, l, found);
+      if (chain == PeakChain::member && member_found()) continue;
+      // A cruise first: a member of any other family ends short of the cruise's start, so a cruise
+      // well beyond the validation's tolerance leaves them none.
+      if (chain == PeakChain::cruise) {
+        if (member_found() && cruise > near) continue;
+      } else if (solve_vel(&cruise) && cruise > near) {
+        continue;
+      }
     }
     auto solve_none = [&] {
       // NONE in the tail's bottom acceleration u ∈ [u_lowest, 0]: +J to the peak a1 = ±s, s² = u² - C,
