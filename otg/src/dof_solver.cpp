@@ -975,13 +975,42 @@ struct PeakChainMember {
   double residual;  // end position - pf (m)
 };
 
-// Positions relative to the start (dp = pf - p0), for the conditioning of the residual.
-PeakChainMember peak_chain_member(const Step1Context& c, double dp, double vp) {
-  PeakChainMember m{velocity_change(c.s.velocity, c.s.acceleration, vp, c.l), velocity_change(vp, 0.0, c.vf, c.l), 0.0};
-  const State top = apply({0.0, c.s.velocity, c.s.acceleration}, m.rise);
-  m.residual = apply({top.position, vp, 0.0}, m.descent).position - dp;
-  return m;
-}
+// The chain's end in closed form, relative to its start: a time-optimal change between two states
+// of zero acceleration is point-symmetric, so it covers its mean velocity times its duration, and
+// its duration is 2P/J for a peak P = sqrt(J·Δv), Δv/A + A/J with a plateau at A. The descent is
+// one; the rise is one from v_zero, where the arc between a0 and zero acceleration meets zero
+// acceleration (before the start for a0 >= 0, after it for a0 < 0), with that arc's displacement
+// taken off or put before it (x_arc, which depends on the start alone).
+struct PeakChainEnd {
+  double J, amax, amin_magnitude, vf, v_zero, x_arc, dp;
+  explicit PeakChainEnd(const Step1Context& c) : J(c.l.jerk), amax(c.l.amax), amin_magnitude(-c.l.amin), vf(c.vf) {
+    const double v0 = c.s.velocity, a0 = c.s.acceleration, t = std::abs(a0) / J;
+    v_zero = v0 - a0 * a0 / (2.0 * J);
+    x_arc = a0 >= 0.0 ? -(v_zero * t + J * t * t * t / 6.0) : v0 * t + a0 * t * t / 2.0 + J * t * t * t / 6.0;
+    dp = c.pf - c.s.position;
+  }
+  struct Point {
+    double residual;   // end position - pf (m)
+    double slope;      // of the residual in vp (s): vp·(1/P1 + 1/P2) + (P1 + P2)/(2J)
+    double curvature;  // (s²/m)
+  };
+  Point at(double vp) const {
+    Point r{-dp + x_arc, 0.0, 0.0};
+    // The rise from v_zero and the descent to vf (vp >= both on the chain).
+    const double from[2] = {v_zero, vf}, limit[2] = {amax, amin_magnitude};
+    for (int k = 0; k < 2; ++k) {
+      const double dv = std::max(0.0, vp - from[k]), A = limit[k];
+      const bool plateau = J * dv > A * A;
+      const double P = plateau ? A : std::sqrt(J * dv);
+      const double duration = plateau ? dv / A + A / J : 2.0 * P / J;
+      r.residual += 0.5 * (from[k] + vp) * duration;
+      r.slope += vp / P + P / (2.0 * J);
+      // Without a plateau P moves with vp: P' = J/(2P).
+      r.curvature += plateau ? 1.0 / P : 1.25 / P - vp * J / (2.0 * P * P * P);
+    }
+    return r;
+  }
+};
 
 enum class PeakChain {
   member,  // the chain's member, built into `out` (not yet validated)
@@ -993,7 +1022,7 @@ enum class PeakChain {
 // `residual_lo` is the end of the time-optimal change to vf relative to the target; the cruise's
 // distance goes to `cruise` with PeakChain::cruise.
 PeakChain peak_chain(const Step1Context& c, double near, double residual_lo, Profile& out, double& cruise) {
-  const double J = c.l.jerk, a0 = c.s.acceleration, dp = c.pf - c.s.position;
+  const double J = c.l.jerk, a0 = c.s.acceleration;
   double lo = std::max(natural_velocity(c.s.velocity, a0, a0 * a0 / J), c.vf), hi = c.l.vmax;
   if (!(lo < hi)) return PeakChain::other;
   double vp = hi;
@@ -1015,36 +1044,32 @@ PeakChain peak_chain(const Step1Context& c, double near, double residual_lo, Pro
   // The chain begins with the time-optimal change to vf itself (the rise to vf alone, or the arc to
   // zero acceleration and the descent), except from a0 < 0 with vf below v_natural, where it begins
   // with NONE's member whose peak is zero: a target at or before its start is not on it.
-  if (a0 < 0.0 && lo > c.vf) residual_lo = peak_chain_member(c, dp, lo).residual;
+  const PeakChainEnd end(c);
+  if (a0 < 0.0 && lo > c.vf) residual_lo = end.at(lo).residual;
   if (!(residual_lo < -near)) return PeakChain::other;
   const double exact = end_rounding(c);
-  PeakChainMember best = m;
-  double vp_best = vp;
-  for (int it = 0; it < 24 && std::abs(m.residual) > exact; ++it) {
-    (m.residual > 0.0 ? hi : lo) = vp;
-    double slope = 0.0, curvature = 0.0;
-    for (const VelocityChange* v : {&m.rise, &m.descent}) {
-      const double P = std::abs(v->peak);
-      slope += vp / P + P / (2.0 * J);
-      // Without a plateau P = sqrt(J·|Δv| + ...) moves with vp: P' = J/(2P).
-      curvature += v->t2 > 0.0 ? 1.0 / P : 1.25 / P - vp * J / (2.0 * P * P * P);
-    }
-    double step = m.residual / slope;
-    const double denominator = 2.0 * slope * slope - m.residual * curvature;
-    if (std::isfinite(curvature) && denominator > 0.0) step = 2.0 * m.residual * slope / denominator;
+  // Halley steps from vmax (the first from VEL's evaluation there), kept in [lo, hi].
+  PeakChainEnd::Point e = end.at(vp);
+  e.residual = m.residual;
+  double vp_best = vp, best = std::abs(e.residual);
+  for (int it = 0; it < 24 && std::abs(e.residual) > exact; ++it) {
+    (e.residual > 0.0 ? hi : lo) = vp;
+    double step = e.residual / e.slope;
+    const double denominator = 2.0 * e.slope * e.slope - e.residual * e.curvature;
+    if (std::isfinite(e.curvature) && denominator > 0.0) step = 2.0 * e.residual * e.slope / denominator;
     double next = vp - step;
     // (A change of zero duration at vp, P = 0, gives no slope: bisected.)
-    if (!(next > lo && next < hi) || !std::isfinite(slope)) next = 0.5 * (lo + hi);
+    if (!(next > lo && next < hi) || !std::isfinite(e.slope)) next = 0.5 * (lo + hi);
     // Converged to what vp resolves (the residual's own rounding may stay above `exact`).
     if (next == vp || !(std::abs(next - vp) > 2.0 * kEps * std::abs(vp)) || !(hi - lo > 4.0 * kEps * std::abs(hi)))
       break;
     vp = next;
-    m = peak_chain_member(c, dp, vp);
-    if (std::abs(m.residual) < std::abs(best.residual)) best = m, vp_best = vp;
+    e = end.at(vp);
+    if (std::abs(e.residual) < best) best = std::abs(e.residual), vp_best = vp;
   }
   out.reset(c.s);
-  push(out, best.rise, vp_best);
-  push(out, best.descent, c.vf);
+  push(out, velocity_change(c.s.velocity, a0, vp_best, c.l), vp_best);
+  push(out, velocity_change(vp_best, 0.0, c.vf, c.l), c.vf);
   return PeakChain::member;
 }
 
@@ -1245,7 +1270,6 @@ Domain none_domain(const Step1Context& c) {
 struct Polished {
   double x, f;
 };
-
 
 // Secant steps on the family's own residual g from the polynomial's root x0 within [lo, hi]: the
 // coefficients carry rounding (and, for NONE, come from the product of both branches), the residual
