@@ -967,49 +967,15 @@ double end_rounding(const Step1Context& c) {
 // vmax] (see DirectionBound::one_member); at vmax it is VEL's without the cruise. Its end E(vp) has
 // the slope vp·(1/P1 + 1/P2) + (P1 + P2)/(2J), P1 and P2 the changes' peak accelerations (their
 // limits where they hold one), and where the direction has one member E rises through the target
-// once. So that member is the root of E(vp) = pf: Halley steps from vmax, kept in a bracket, take
-// 4.9 evaluations of two closed-form velocity changes in the `ruckig` family, where the families'
-// own searches (the cruise's test, NONE's chain search, the fits with plateaus) took twice the time.
+// once. So that member is the root of E(vp) = pf: Halley steps from vmax on E in closed form
+// (PeakChainEnd), kept in a bracket, take 4.0 evaluations after VEL's at vmax in the `ruckig`
+// family, and replace the families' searches there (the cruise's test, NONE's chain search, the
+// fits with plateaus where NONE has no member; docs/otg.md, Speed, session 17).
+
+// VEL's velocity changes at vmax, without the cruise, and where they end relative to the target.
 struct PeakChainMember {
   VelocityChange rise, descent;
   double residual;  // end position - pf (m)
-};
-
-// The chain's end in closed form, relative to its start: a time-optimal change between two states
-// of zero acceleration is point-symmetric, so it covers its mean velocity times its duration, and
-// its duration is 2P/J for a peak P = sqrt(J·Δv), Δv/A + A/J with a plateau at A. The descent is
-// one; the rise is one from v_zero, where the arc between a0 and zero acceleration meets zero
-// acceleration (before the start for a0 >= 0, after it for a0 < 0), with that arc's displacement
-// taken off or put before it (x_arc, which depends on the start alone).
-struct PeakChainEnd {
-  double J, amax, amin_magnitude, vf, v_zero, x_arc, dp;
-  explicit PeakChainEnd(const Step1Context& c) : J(c.l.jerk), amax(c.l.amax), amin_magnitude(-c.l.amin), vf(c.vf) {
-    const double v0 = c.s.velocity, a0 = c.s.acceleration, t = std::abs(a0) / J;
-    v_zero = v0 - a0 * a0 / (2.0 * J);
-    x_arc = a0 >= 0.0 ? -(v_zero * t + J * t * t * t / 6.0) : v0 * t + a0 * t * t / 2.0 + J * t * t * t / 6.0;
-    dp = c.pf - c.s.position;
-  }
-  struct Point {
-    double residual;   // end position - pf (m)
-    double slope;      // of the residual in vp (s): vp·(1/P1 + 1/P2) + (P1 + P2)/(2J)
-    double curvature;  // (s²/m)
-  };
-  Point at(double vp) const {
-    Point r{-dp + x_arc, 0.0, 0.0};
-    // The rise from v_zero and the descent to vf (vp >= both on the chain).
-    const double from[2] = {v_zero, vf}, limit[2] = {amax, amin_magnitude};
-    for (int k = 0; k < 2; ++k) {
-      const double dv = std::max(0.0, vp - from[k]), A = limit[k];
-      const bool plateau = J * dv > A * A;
-      const double P = plateau ? A : std::sqrt(J * dv);
-      const double duration = plateau ? dv / A + A / J : 2.0 * P / J;
-      r.residual += 0.5 * (from[k] + vp) * duration;
-      r.slope += vp / P + P / (2.0 * J);
-      // Without a plateau P moves with vp: P' = J/(2P).
-      r.curvature += plateau ? 1.0 / P : 1.25 / P - vp * J / (2.0 * P * P * P);
-    }
-    return r;
-  }
 };
 
 enum class PeakChain {
@@ -1044,7 +1010,7 @@ PeakChain peak_chain(const Step1Context& c, double near, double residual_lo, Pro
   // The chain begins with the time-optimal change to vf itself (the rise to vf alone, or the arc to
   // zero acceleration and the descent), except from a0 < 0 with vf below v_natural, where it begins
   // with NONE's member whose peak is zero: a target at or before its start is not on it.
-  const PeakChainEnd end(c);
+  const PeakChainEnd end(c.s, c.pf, c.vf, c.l);
   if (a0 < 0.0 && lo > c.vf) residual_lo = end.at(lo).residual;
   if (!(residual_lo < -near)) return PeakChain::other;
   const double exact = end_rounding(c);

@@ -60,6 +60,47 @@ struct DofLimits {
   double vmax, vmin, amax, amin, jerk;
 };
 
+/// The end of a one-member direction's chain by velocity peak vp (dof_solver.cpp, peak_chain), in
+/// closed form: from `start` (in the direction's coordinates, with its limits), the time-optimal
+/// velocity change to (vp, 0) and then the one to (vf, 0), vp >= max(v_natural, vf). A time-optimal
+/// change between two states of zero acceleration is point-symmetric, so it covers its mean velocity
+/// times its duration, and its duration is 2P/J for a peak P = sqrt(J·Δv), Δv/A + A/J with a plateau
+/// at A. The descent is one; the rise is one from v_zero, where the arc between a0 and zero
+/// acceleration meets zero acceleration (before the start for a0 >= 0, after it for a0 < 0), with
+/// that arc's displacement taken off or put before it (x_arc, which depends on the start alone).
+struct PeakChainEnd {
+  PeakChainEnd(const State& start, double pf, double vf, const DofLimits& l)
+      : J(l.jerk), amax(l.amax), amin_magnitude(-l.amin), vf(vf) {
+    const double v0 = start.velocity, a0 = start.acceleration, t = std::abs(a0) / J;
+    v_zero = v0 - a0 * a0 / (2.0 * J);
+    x_arc = a0 >= 0.0 ? -(v_zero * t + J * t * t * t / 6.0) : v0 * t + a0 * t * t / 2.0 + J * t * t * t / 6.0;
+    dp = pf - start.position;
+  }
+  struct Point {
+    double residual;   ///< end position - pf (m)
+    double slope;      ///< of the residual in vp (s): vp·(1/P1 + 1/P2) + (P1 + P2)/(2J)
+    double curvature;  ///< its derivative (s²/m)
+  };
+  Point at(double vp) const {
+    Point r{-dp + x_arc, 0.0, 0.0};
+    // The rise from v_zero and the descent to vf (vp >= both on the chain).
+    const double from[2] = {v_zero, vf}, limit[2] = {amax, amin_magnitude};
+    for (int k = 0; k < 2; ++k) {
+      const double dv = std::max(0.0, vp - from[k]), A = limit[k];
+      const bool plateau = J * dv > A * A;
+      const double P = plateau ? A : std::sqrt(J * dv);
+      const double duration = plateau ? dv / A + A / J : 2.0 * P / J;
+      r.residual += 0.5 * (from[k] + vp) * duration;
+      r.slope += vp / P + P / (2.0 * J);
+      // Without a plateau P moves with vp: P' = J/(2P).
+      r.curvature += plateau ? 1.0 / P : 1.25 / P - vp * J / (2.0 * P * P * P);
+    }
+    return r;
+  }
+  double J, amax, amin_magnitude, vf;  ///< the limits (amin as its magnitude) and the target velocity
+  double v_zero, x_arc, dp;            ///< see above (m/s, m, m)
+};
+
 /// Step 1's bound on a direction: true when provably no member of the families whose first arc has
 /// the sign of `d` (+1 or -1) ends at (pf, vf, 0) from `start` (acceleration within the limits), so
 /// that Step 1 skips that direction: the members' end is at or beyond the time-optimal velocity

@@ -541,6 +541,59 @@ TEST(OtgClosedForms, ChainsEndInOrderWhereTheDirectionHasOneMember) {
 // Step 1's direction bound from a state moving forward (DirectionBound): what is left of a member's
 // last descent once its velocity passes zero, the time-optimal change from (0, a), a <= 0, to
 // (vf, 0), runs back no farther than the one from (0, 0), with or without the plateau at amin.
+// The peak chain's end in closed form (PeakChainEnd, Step 1 in a direction with one member) against
+// the two velocity changes it stands for, built and integrated by the velocity interface's Step 1:
+// its end position to rounding, and its slope against central differences. It fails with the arc
+// between a0 and zero acceleration taken the wrong way for either sign of a0, or with the
+// plateau's duration written as for a peak.
+TEST(OtgClosedForms, PeakChainEndIsTheTwoVelocityChanges) {
+  REFLEXPLAN_SEEDED(23);
+  Step1Draws draws(seed);
+  std::mt19937_64 g(seed);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  long checked = 0, with_plateau = 0, from_negative = 0;
+  for (int trial = 0; trial < 4000; ++trial) {
+    Step1Draw p;
+    if (!draws.next(p)) continue;
+    for (double d : {+1.0, -1.0}) {
+      const Step1Draw m = in_direction(p, d);
+      const double J = m.l.jerk, a0 = m.s.acceleration;
+      const double lo = std::max(m.s.velocity + a0 * std::abs(a0) / (2.0 * J), m.vf), hi = m.l.vmax;
+      if (!(lo < hi)) continue;
+      const double vp = lo + (hi - lo) * U(g), pf = 4.0 * (2.0 * U(g) - 1.0);
+      Profile rise, descent;
+      ASSERT_TRUE(time_optimal_velocity(m.s, vp, m.l, rise));
+      const State top = rise.count ? rise.ends[rise.count - 1] : m.s;
+      ASSERT_TRUE(time_optimal_velocity(top, m.vf, m.l, descent));
+      const State end = descent.count ? descent.ends[descent.count - 1] : top;
+      const PeakChainEnd chain(m.s, pf, m.vf, m.l);
+      const PeakChainEnd::Point at = chain.at(vp);
+      double extent = std::abs(m.s.position) + std::abs(pf);
+      for (const Profile* q : {&rise, &descent})
+        for (std::size_t k = 0; k < q->count; ++k) extent = std::max(extent, std::abs(q->ends[k].position));
+      const double tolerance = 1e-12 * (1.0 + extent);
+      std::ostringstream what;
+      what.precision(17);
+      what << "trial " << trial << " d " << d << ": v0 " << m.s.velocity << " a0 " << a0 << " vp " << vp << " vf "
+           << m.vf << "; limits v [" << m.l.vmin << ", " << m.l.vmax << "] a [" << m.l.amin << ", " << m.l.amax
+           << "] j " << J;
+      EXPECT_NEAR(at.residual, end.position - pf, tolerance) << what.str();
+      // The slope, where the chain is smooth on both sides (away from its ends).
+      const double h = 1e-6 * (hi - lo);
+      if (vp - h > lo && vp + h < hi) {
+        const double difference = (chain.at(vp + h).residual - chain.at(vp - h).residual) / (2.0 * h);
+        EXPECT_NEAR(at.slope, difference, 1e-4 * std::abs(difference) + 1e-9 * (1.0 + extent) / h) << what.str();
+      }
+      ++checked;
+      with_plateau += J * (vp - m.vf) > m.l.amin * m.l.amin || J * (vp - chain.v_zero) > m.l.amax * m.l.amax;
+      from_negative += a0 < 0.0;
+    }
+  }
+  EXPECT_GT(checked, 2000);
+  EXPECT_GT(with_plateau, 200);
+  EXPECT_GT(from_negative, 200);
+}
+
 TEST(OtgClosedForms, DescentFromZeroAccelerationRunsBackFarthest) {
   REFLEXPLAN_SEEDED(19);
   std::mt19937_64 g(seed);
