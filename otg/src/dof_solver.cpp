@@ -1545,23 +1545,6 @@ void step1_polynomial(const Prefix& prefix, const State& s, double pf, double vf
   for (double d : {+1.0, -1.0}) {
     if (bound.excludes(d)) continue;
     const Step1Context c{mirrored(s, d), d * pf, d * vf, mirrored(l, d)};
-    const double J = c.l.jerk, a0 = c.s.acceleration, v0 = c.s.velocity, vfm = c.vf;
-    struct Branch {
-      double u, sign;
-    };
-    Branch other_branch[kMaxGradedRoots];
-    int other_branches = 0;
-    const double amax = c.l.amax, amin = c.l.amin;
-    // Positions relative to the start, for the conditioning of the coefficients.
-    const double dp = c.pf - c.s.position;
-    const State start{0.0, v0, a0};
-    const double t1_max = std::max(0.0, (amax - a0) / J);
-    const State at_amax = integrate(start, J, t1_max);
-    // The tail's +J arc from u < 0 to zero loses u²/(2J) of velocity, so its start vf + u²/(2J) <=
-    // vmax bounds u from below, often far inside [amin, 0]; a short interval keeps the fitted
-    // polynomials accurate where the solutions are.
-    const double u_lowest =
-        std::max(amin, -std::sqrt(std::max(0.0, 2.0 * J * (c.l.vmax - vfm))) * (1.0 + 1e-9) - 1e-300);
     // Where the direction has at most one member (DirectionBound::one_member), its families are
     // tried from the cheapest and most often the solution, and the first member found ends it.
     const bool unique = bound.one_member(d);
@@ -1590,6 +1573,23 @@ void step1_polynomial(const Prefix& prefix, const State& s, double pf, double vf
         continue;
       }
     }
+    const double J = c.l.jerk, a0 = c.s.acceleration, v0 = c.s.velocity, vfm = c.vf;
+    struct Branch {
+      double u, sign;
+    };
+    Branch other_branch[kMaxGradedRoots];
+    int other_branches = 0;
+    const double amax = c.l.amax, amin = c.l.amin;
+    // Positions relative to the start, for the conditioning of the coefficients.
+    const double dp = c.pf - c.s.position;
+    const State start{0.0, v0, a0};
+    const double t1_max = std::max(0.0, (amax - a0) / J);
+    const State at_amax = integrate(start, J, t1_max);
+    // The tail's +J arc from u < 0 to zero loses u²/(2J) of velocity, so its start vf + u²/(2J) <=
+    // vmax bounds u from below, often far inside [amin, 0]; a short interval keeps the fitted
+    // polynomials accurate where the solutions are.
+    const double u_lowest =
+        std::max(amin, -std::sqrt(std::max(0.0, 2.0 * J * (c.l.vmax - vfm))) * (1.0 + 1e-9) - 1e-300);
     auto solve_none = [&] {
       // NONE in the tail's bottom acceleration u ∈ [u_lowest, 0]: +J to the peak a1 = ±s, s² = u² - C,
       // -J to u, +J to zero; its end position A + s·B in closed form (NoneEndPosition).
