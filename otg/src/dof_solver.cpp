@@ -985,8 +985,8 @@ enum class PeakChain {
            // from a0 < 0): the families decide
 };
 
-// `residual_lo` is the end of the time-optimal change to vf relative to the target; the cruise's
-// distance goes to `cruise` with PeakChain::cruise.
+// `residual_lo` is where the time-optimal change to vf ends relative to the target (in the direction's
+// coordinates); the cruise's distance goes to `cruise` with PeakChain::cruise.
 PeakChain peak_chain(const Step1Context& c, double near, double residual_lo, Profile& out, double& cruise) {
   const double J = c.l.jerk, a0 = c.s.acceleration;
   double lo = std::max(natural_velocity(c.s.velocity, a0, a0 * a0 / J), c.vf), hi = c.l.vmax;
@@ -1545,8 +1545,9 @@ void step1_polynomial(const Prefix& prefix, const State& s, double pf, double vf
   for (double d : {+1.0, -1.0}) {
     if (bound.excludes(d)) continue;
     const Step1Context c{mirrored(s, d), d * pf, d * vf, mirrored(l, d)};
-    // Where the direction has at most one member (DirectionBound::one_member), its families are
-    // tried from the cheapest and most often the solution, and the first member found ends it.
+    // Where the direction has at most one member (DirectionBound::one_member), it is looked for on
+    // the chain by velocity peak first (peak_chain), then in its families from the cheapest and most
+    // often the solution; the first member found ends the direction.
     const bool unique = bound.one_member(d);
     const int direction_start = found.count;
     auto member_found = [&] { return unique && found.count > direction_start; };
