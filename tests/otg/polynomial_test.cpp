@@ -538,9 +538,6 @@ TEST(OtgClosedForms, ChainsEndInOrderWhereTheDirectionHasOneMember) {
       chains, falling_back, falling_back_forward, falling_back_low_peak, stopping_targets, stopping_beyond_lowest_peak);
 }
 
-// Step 1's direction bound from a state moving forward (DirectionBound): what is left of a member's
-// last descent once its velocity passes zero, the time-optimal change from (0, a), a <= 0, to
-// (vf, 0), runs back no farther than the one from (0, 0), with or without the plateau at amin.
 // The peak chain's end in closed form (PeakChainEnd, Step 1 in a direction with one member) against
 // the two velocity changes it stands for, built and integrated by the velocity interface's Step 1:
 // its end position to rounding, and its slope against central differences. It fails with the arc
@@ -594,6 +591,9 @@ TEST(OtgClosedForms, PeakChainEndIsTheTwoVelocityChanges) {
   EXPECT_GT(from_negative, 200);
 }
 
+// Step 1's direction bound from a state moving forward (DirectionBound): what is left of a member's
+// last descent once its velocity passes zero, the time-optimal change from (0, a), a <= 0, to
+// (vf, 0), runs back no farther than the one from (0, 0), with or without the plateau at amin.
 TEST(OtgClosedForms, DescentFromZeroAccelerationRunsBackFarthest) {
   REFLEXPLAN_SEEDED(19);
   std::mt19937_64 g(seed);
