@@ -565,19 +565,26 @@ TEST(OtgClosedForms, PeakChainEndIsTheTwoVelocityChanges) {
       const State end = descent.count ? descent.ends[descent.count - 1] : top;
       const PeakChainEnd chain(m.s, pf, m.vf, m.l);
       const PeakChainEnd::Point at = chain.at(vp);
-      double extent = std::abs(m.s.position) + std::abs(pf);
-      for (const Profile* q : {&rise, &descent})
-        for (std::size_t k = 0; k < q->count; ++k) extent = std::max(extent, std::abs(q->ends[k].position));
-      const double tolerance = 1e-12 * (1.0 + extent);
+      // Rounding grows with the positions passed and the distance covered (velocity times time).
+      double extent = std::abs(m.s.position) + std::abs(pf), span = 0.0;
+      for (const Profile* q : {&rise, &descent}) {
+        for (std::size_t k = 0; k < q->count; ++k) {
+          const State& from = k ? q->ends[k - 1] : q->start;
+          extent = std::max(extent, std::abs(q->ends[k].position));
+          span += std::max(std::abs(from.velocity), std::abs(q->ends[k].velocity)) * q->segments[k].duration;
+        }
+      }
+      const double tolerance = 1e-12 * (1.0 + extent + span);
       std::ostringstream what;
       what.precision(17);
       what << "trial " << trial << " d " << d << ": v0 " << m.s.velocity << " a0 " << a0 << " vp " << vp << " vf "
            << m.vf << "; limits v [" << m.l.vmin << ", " << m.l.vmax << "] a [" << m.l.amin << ", " << m.l.amax
            << "] j " << J;
       EXPECT_NEAR(at.residual, end.position - pf, tolerance) << what.str();
-      // The slope, where the chain is smooth on both sides (away from its ends).
-      const double h = 1e-6 * (hi - lo);
-      if (vp - h > lo && vp + h < hi) {
+      // The slope against a central difference small against vp's distance from where a change has
+      // zero duration (there the slope grows as 1/sqrt of that distance) and from the chain's ends.
+      const double h = 1e-4 * std::min({vp - lo, hi - vp, vp - m.vf, vp - chain.v_zero});
+      if (h > 1e-9 * (1.0 + std::abs(vp))) {
         const double difference = (chain.at(vp + h).residual - chain.at(vp - h).residual) / (2.0 * h);
         EXPECT_NEAR(at.slope, difference, 1e-4 * std::abs(difference) + 1e-9 * (1.0 + extent) / h) << what.str();
       }
