@@ -937,22 +937,39 @@ double family_acc0_acc1(const Step1Context& c, double t2, Profile* out) {
   return e.position - c.pf;
 }
 
+// VEL's member without its cruise: the velocity change to vmax, then the one from there to vf.
+struct VelBoundary {
+  VelocityChange up, down;
+  State top;        // where `up` ends
+  double residual;  // where `down` ends, relative to pf (m)
+  // Whether VEL has a member: a cruise at vmax closes -residual >= 0, and from vmax down to vf >= 0
+  // the motion goes on forward, so it must not start past the target already.
+  bool has_cruise(const Step1Context& c) const { return residual <= 0.0 && !(c.vf >= 0.0 && top.position > c.pf); }
+};
+
+VelBoundary vel_boundary(const Step1Context& c) {
+  const double vmax = c.l.vmax;
+  VelBoundary b{
+      velocity_change(c.s.velocity, c.s.acceleration, vmax, c.l), velocity_change(vmax, 0.0, c.vf, c.l), {}, 0.0};
+  b.top = apply(c.s, b.up);
+  b.residual = apply({b.top.position, vmax, 0.0}, b.down).position - c.pf;
+  return b;
+}
+
+// Appends VEL's member (b.has_cruise(c)): the boundary with the cruise that closes its residual.
+void push_vel(Profile& out, const Step1Context& c, const VelBoundary& b) {
+  push(out, b.up, c.l.vmax);
+  out.push(-b.residual / c.l.vmax, 0.0);
+  push(out, b.down, c.vf);
+}
+
 // Family VEL (with or without acceleration plateaus): velocity change to vmax, cruise, velocity
 // change to vf. Closed form.
 bool family_vel(const Step1Context& c, Profile& out, double* cruise_distance = nullptr) {
-  const double vmax = c.l.vmax;
-  const VelocityChange up = velocity_change(c.s.velocity, c.s.acceleration, vmax, c.l);
-  const State s3 = apply(c.s, up);
-  // From vmax down to vf >= 0 the motion goes on forward: past the target already, no cruise fits.
-  if (c.vf >= 0.0 && s3.position > c.pf) return false;
-  const VelocityChange down = velocity_change(vmax, 0.0, c.vf, c.l);
-  const State e = apply({s3.position, vmax, 0.0}, down);
-  const double t4 = (c.pf - e.position) / vmax;
-  if (!(t4 >= 0.0)) return false;
-  if (cruise_distance) *cruise_distance = c.pf - e.position;
-  push(out, up, vmax);
-  out.push(t4, 0.0);
-  push(out, down, c.vf);
+  const VelBoundary b = vel_boundary(c);
+  if (!b.has_cruise(c)) return false;
+  if (cruise_distance) *cruise_distance = -b.residual;
+  push_vel(out, c, b);
   return true;
 }
 
@@ -972,12 +989,6 @@ double end_rounding(const Step1Context& c) {
 // family, and replace the families' searches there (the cruise's test, NONE's chain search, the
 // fits with plateaus where NONE has no member; docs/otg.md, Speed, session 17).
 
-// VEL's velocity changes at vmax, without the cruise, and where they end relative to the target.
-struct PeakChainMember {
-  VelocityChange rise, descent;
-  double residual;  // end position - pf (m)
-};
-
 enum class PeakChain {
   member,  // the chain's member, built into `out` (not yet validated)
   cruise,  // VEL's member (as family_vel builds it) in `out`: the target lies beyond the chain's end
@@ -992,21 +1003,16 @@ PeakChain peak_chain(const Step1Context& c, double near, double residual_lo, Pro
   double lo = std::max(natural_velocity(c.s.velocity, a0, a0 * a0 / J), c.vf), hi = c.l.vmax;
   if (!(lo < hi)) return PeakChain::other;
   double vp = hi;
-  // At vmax, in the start's coordinates as family_vel computes it: where the target lies beyond,
-  // VEL's member is this one with its cruise.
-  PeakChainMember m{velocity_change(c.s.velocity, a0, hi, c.l), velocity_change(hi, 0.0, c.vf, c.l), 0.0};
-  const State top = apply(c.s, m.rise);
-  m.residual = apply({top.position, hi, 0.0}, m.descent).position - c.pf;
-  if (!std::isfinite(m.residual)) return PeakChain::other;
-  if (m.residual <= 0.0 && !(c.vf >= 0.0 && top.position > c.pf)) {
-    cruise = -m.residual;
+  // At vmax, VEL's boundary: where the target lies beyond, VEL's member is it with its cruise.
+  const VelBoundary vel = vel_boundary(c);
+  if (!std::isfinite(vel.residual)) return PeakChain::other;
+  if (vel.has_cruise(c)) {
+    cruise = -vel.residual;
     out.reset(c.s);
-    push(out, m.rise, hi);
-    out.push(cruise / hi, 0.0);
-    push(out, m.descent, c.vf);
+    push_vel(out, c, vel);
     return PeakChain::cruise;
   }
-  if (m.residual <= near) return PeakChain::other;
+  if (vel.residual <= near) return PeakChain::other;
   // The chain begins with the time-optimal change to vf itself (the rise to vf alone, or the arc to
   // zero acceleration and the descent), except from a0 < 0 with vf below v_natural, where it begins
   // with NONE's member whose peak is zero: a target at or before its start is not on it.
@@ -1016,7 +1022,7 @@ PeakChain peak_chain(const Step1Context& c, double near, double residual_lo, Pro
   const double exact = end_rounding(c);
   // Halley steps from vmax (the first from VEL's evaluation there), kept in [lo, hi].
   PeakChainEnd::Point e = end.at(vp);
-  e.residual = m.residual;
+  e.residual = vel.residual;
   double vp_best = vp, best = std::abs(e.residual);
   for (int it = 0; it < 24 && std::abs(e.residual) > exact; ++it) {
     (e.residual > 0.0 ? hi : lo) = vp;
