@@ -232,17 +232,23 @@ bool phase_synchronize(const Input& in, Trajectory& traj, bool& trivial_line) {
   // double precision, time synchronization is taken.
   {
     const State e = line_profile.end();
+    const double T = line_profile.duration();
     double magnitude = 1.0, span = 0.0;
-    double v_peak = std::abs(line_profile.start.velocity), a_peak = std::abs(line_profile.start.acceleration);
+    double v_peak = std::abs(line_profile.start.velocity);
+    // The accelerations' rounding as their segments hold it (see below): over each segment, and
+    // over each for the time left after it begins.
+    double held_v = 0.0, held_p = 0.0, elapsed = 0.0;
     State from = line_profile.start;
     for (std::size_t k = 0; k < line_profile.count; ++k) {
       const State& to = line_profile.ends[k];
       const double t = line_profile.segments[k].duration;
+      const double a = std::max(std::abs(from.acceleration), std::abs(to.acceleration));
       magnitude = std::max(magnitude, std::abs(to.position - x0));
       v_peak = std::max(v_peak, std::abs(to.velocity));
-      a_peak = std::max(a_peak, std::abs(to.acceleration));
-      span += std::max(std::abs(from.velocity), std::abs(to.velocity)) * t +
-              std::max(std::abs(from.acceleration), std::abs(to.acceleration)) * t * t;
+      span += std::max(std::abs(from.velocity), std::abs(to.velocity)) * t + a * t * t;
+      held_v += a * t;
+      held_p += a * t * (T - elapsed);
+      elapsed += t;
       from = to;
     }
     for (std::size_t i = 0; i < n; ++i) {
@@ -265,18 +271,23 @@ bool phase_synchronize(const Input& in, Trajectory& traj, bool& trivial_line) {
     // the positions the DOF passes (a state fed back 2e5 m out on a line to a target at 4 m
     // carries 1e-14 m/s of rounding, 2e-10 m over the 15,600 s left; taking time synchronization
     // from there instead broke the synchronization instant by 0.1 s). Nor beyond what the segments
-    // themselves resolve: an acceleration they reach is known to eps·a, and held over T it moves the
-    // end by eps·a·T²/2 whatever the start (a state fed back 4,100 s before the end with its
+    // themselves resolve: an acceleration they reach is known to eps·a, and held for a time t it
+    // moves the velocity by eps·a·t and the end by eps·a·t times the time left, eps·a·T²/2 when it is
+    // held throughout, whatever the start (a state fed back 4,100 s before the end with its
     // acceleration 3 ulps off the line creeps 1.8e-10 m, 1e-10 of its target plus the positions'
     // rounding was refused, and time synchronization was 0.01 s faster than the line taken before).
-    const double T = line_profile.duration();
+    // Only as long as it is held: with the peak acceleration taken as held over the whole motion, a
+    // line of 4.1e6 s cruising at zero acceleration that brakes at 19 m/s² in its last 0.05 s excused
+    // 3e-4 m and took DOFs 1.5e-9 of their velocity off it (5e-8 m over the motion, no rounding),
+    // and its braking, slower than those DOFs' own, made a recalculation 6.2 ms late (soak seed 444,
+    // problem 11261).
     for (std::size_t i = 0; i < n; ++i) {
       if (!in.enabled[i]) continue;
       const double dv0 = std::abs(in.current_velocity[i] - dir[i] * s_v0);
       const double da0 = std::abs(in.current_acceleration[i] - dir[i] * s_a0);
       const double miss_v = dv0 + da0 * T, miss_p = dv0 * T + 0.5 * da0 * T * T;
-      const double resolved_v = 2.0 * kEps * std::abs(dir[i]) * a_peak * T;
-      const double resolved_p = 2.0 * kEps * std::abs(dir[i]) * (v_peak * T + 0.5 * a_peak * T * T);
+      const double resolved_v = 2.0 * kEps * std::abs(dir[i]) * held_v;
+      const double resolved_p = 2.0 * kEps * std::abs(dir[i]) * (v_peak * T + held_p);
       if (miss_v > 1e-10 * std::max(1.0, std::abs(in.target_velocity[i])) + resolved_v) return false;
       const double passed = std::max(std::abs(in.current_position[i]), std::abs(dir[i]) * magnitude);
       // The velocity interface has no target position; its positions are still the segments'.

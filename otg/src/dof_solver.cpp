@@ -122,7 +122,15 @@ double refine_root(F& f, double a, double b, double fa, double fb) {
       d = e = b - a;
     }
   }
-  return b;
+  // Out of iterations (a residual that rounding makes a staircase, where the steps stall at the
+  // minimum step: a velocity held for 7e4 s resolves to 1e-11): the best point seen, not the last
+  // step, which can be a bisection's midpoint far off the root (seed 448 problem 194708: 6.2e-10
+  // m/s off instead of 1.7e-13, and Step 2 found no profile).
+  if (std::abs(fa) < std::abs(fb)) {
+    b = a;
+    fb = fa;
+  }
+  return std::abs(fc) < std::abs(fb) ? c : b;
 }
 
 // Golden-section search for the minimum of |f| on [a, b], whose ends have the sign `sign`; returns
@@ -2570,7 +2578,8 @@ bool fixed_time_velocity(const State& start, double vf, const DofLimits& l, doub
   if (Tm < 0.0) return false;
   const double J = l.jerk;
   // Peak acceleration ap: arc from a0 to ap, plateau at ap, arc back to zero, filling Tm exactly.
-  auto build = [&](double ap, Profile* out) -> double {
+  // The member's end is kept at the target velocity, or with `at_target` false where it integrates.
+  auto build = [&](double ap, Profile* out, bool at_target = true) -> double {
     const double t1 = std::abs(ap - s.acceleration) / J;
     const double t3 = std::abs(ap) / J;
     double t2 = Tm - t1 - t3;
@@ -2583,7 +2592,7 @@ bool fixed_time_velocity(const State& start, double vf, const DofLimits& l, doub
       out->push(t1, j1);
       out->push(t2, 0.0);
       out->push(t3, j3);
-      out->snap_end({out->end().position, vf, 0.0});
+      out->snap_end({out->end().position, at_target ? vf : out->end().velocity, 0.0});
     }
     return e.velocity - vf;
   };
@@ -2615,11 +2624,15 @@ bool fixed_time_velocity(const State& start, double vf, const DofLimits& l, doub
   // which a plateau of a few ulps cannot: two DOFs on their last arcs of one synchronized motion,
   // fed back 5,389 s in, had minima 1.3e-12 s apart, and the faster one had no root at the slower
   // one's duration.
-  // The arc, then a cruise at the target velocity, is that member to rounding.
+  // The arc, then a cruise at the target velocity, is that member to rounding. It is validated
+  // where it integrates to: its end is kept at the target velocity only because the difference is
+  // rounding of the past (as Step 1 keeps it, time_optimal_velocity), up to 1e-9 of the target,
+  // which the stored end may not correct by (seed 427 problem 34250: 2.2e-10 m/s, at a jerk of
+  // 0.014 m/s³, 6.5e-12 s slower than the fastest DOF).
   if (!snaps_to_single_arc(s.velocity, s.acceleration, vf, l, true)) return false;
   Profile m;
   m.reset(s);
-  if (std::isnan(build(0.0, &m))) return false;
+  if (std::isnan(build(0.0, &m, false))) return false;
   if (!valid_profile(m, {0.0, vf, false}, {INFINITY, -INFINITY, l.amax, l.amin, l.jerk})) return false;
   profile = prefix;
   build(0.0, &profile);

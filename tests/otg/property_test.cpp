@@ -594,6 +594,92 @@ TEST(OtgProperty, VelocityInterfaceDofsOnTheirLastArcsSynchronize) {
   }
 }
 
+// Velocity-interface DOFs that Step 2 could not slow down (found by the soak, seeds 427 and 448,
+// both `edge` motions of about 70,000 s; both failed before the fixes):
+// - seed 427 problem 34250, fed back 67,118 s in: DOF 0 is on its last arc, whose end is 2.2e-10 m/s
+//   off the target velocity, which Step 1 takes for the rounding of the past and keeps at the
+//   target; at the duration of DOF 4, 6.5e-12 s longer, its arc and a cruise were validated with
+//   the end kept at the target, which the integration does not reach to rounding, and refused.
+// - seed 448 problem 194708, with a minimum duration of 69,902 s: the root of DOF 4's fixed-time
+//   family (a plateau of 7e4 s, which rounding makes a staircase of 1e-11 m/s) was returned by the
+//   root finder's last, far-off step when it ran out of iterations, not its best point.
+TEST(OtgProperty, VelocityInterfaceDofsSlowedDownOverLongMotionsSynchronize) {
+  expect_soak_problems_pass({{427, 34250}, {448, 194708}});
+  const scenarios::OtgParse fed_back = scenarios::parse_otg_input(
+      R"({"dofs":5,"synchronization":"phase","control_interface":"velocity","current_position":[17287)"
+      R"(25174.0144827,30444298.595914092,78761777.521713257,952494.14738486952,30003608.665883165],")"
+      R"(current_velocity":[0.1122813724229168,0.05194303270002365,0.13122455788743537,0.000650081496)"
+      R"(83265515,0.049731125625044115],"current_acceleration":[-0.060107009529782207,-0.013536925126)"
+      R"(260618,-0.035006577350364526,-0.00042296320028283214,-0.013363449980125244],"target_position)"
+      R"(":[2.9872389112611386,2.0143974765923396,-11.33332690994602,-7.044953503521481,-4.1524120955)"
+      R"(731272],"target_velocity":[-0.017547535092007745,-0.0051932948352154968,-0.01808530965838018)"
+      R"(5,-0.001176282531908209,-0.0025166745115473605],"max_velocity":[10.652585198818775,0.3410090)"
+      R"(2812525946,0.018085309658380185,3.0628296764692378,76.999125179371902],"max_acceleration":[8)"
+      R"(1.571389748436061,0.1870953668323122,0.16870832914607159,0.011927844795265933,0.013363449980)"
+      R"(125244],"max_jerk":[0.013913898906280028,0.068265022195484068,0.31980562336522,0.11103778516)"
+      R"(828237,0.016290062514683512],"minimum_duration":0})");
+  ASSERT_TRUE(fed_back.ok) << fed_back.error;
+  const scenarios::OtgParse slow = scenarios::parse_otg_input(
+      R"({"dofs":5,"synchronization":"phase","control_interface":"velocity","current_position":[8.587)"
+      R"(330737563821,-4.1910819110292685,-1.705101170204061,1.1671727970663266,-8.265735916121752],")"
+      R"(current_velocity":[-7.684295367883533,-26.439441753808538,15.822967893646796,-8.984572709784)"
+      R"(501,-4.47287413611414],"current_acceleration":[-4.339765641101956,-14.931880595409437,8.9361)"
+      R"(44320025118,-5.074107394266425,-2.526090495429268],"target_position":[8.622462522978672,-4.0)"
+      R"(70203580653597,-1.7774421053259746,1.2082493129175407,-8.245286408806564],"target_velocity":)"
+      R"([0.023713496989208577,0.08159129658728613,-0.04882918778403005,0.027726112506458966,0.013803)"
+      R"(150748624269],"max_velocity":[10.442091399045042,19.651499341264916,68.79688935804855,0.0619)"
+      R"(7139875666875,0.013803150748624269],"max_acceleration":[0.3360394133205913,0.042598877991324)"
+      R"(43,94.61248555931145,26.409846153547804,26.65367667704466],"max_jerk":[0.4536157861518063,0.)"
+      R"(05022146382209132,5.776339520748474,0.10757346145750285,0.3124802385451124],"min_velocity":[)"
+      R"(-8.769302483598992,-2.5597592734882144,-7.016507491363775,-0.09380974307620771,-0.0141496909)"
+      R"(57731751],"min_acceleration":[-0.6497990205372609,-0.04854142495314542,-159.55723251780265,-)"
+      R"(41.11450444818178,-66.46362623467452],"minimum_duration":1.3100317504203385})");
+  ASSERT_TRUE(slow.ok) << slow.error;
+  otg::Input slowed = slow.input;
+  slowed.minimum_duration = 69902.288420000943;
+  for (const otg::Input& in : {fed_back.input, slowed}) {
+    otg::Trajectory t(in.dofs());
+    std::string reason;
+    ASSERT_FALSE(otg::is_error(otg::calculate(in, t, &reason))) << reason;
+    EXPECT_EQ(scenarios::check_trajectory(in, t), "");
+  }
+}
+
+// Recalculations of time-synchronized motions whose DOFs all cruise at zero acceleration, fed back
+// months into them (found by the soak, seeds 164, 406 and 444; all failed before the fix). Their
+// velocities are proportional to the displacements left to 1e-9 of themselves, as each DOF brakes
+// in its own way at the end, which over 4.1e6 s leaves them 5e-8 m off the line, beyond rounding.
+// The line was still taken, since the rounding its segments were granted took its peak acceleration
+// (19 m/s², held for the last 0.05 s only) as held throughout, and its braking, under the tightest
+// of the DOFs' scaled limits, was slower than the DOFs' own: the remainder 6.2 ms late (444), 15 ms
+// (164), 0.13 s (406). From such a state phase synchronization takes time synchronization's duration.
+TEST(OtgProperty, LinesBrakingAfterLongCruisesAreNotTakenFromStatesOffThem) {
+  expect_soak_problems_pass({{164, 93134}, {406, 17990}, {444, 11261}});
+  const scenarios::OtgParse parsed = scenarios::parse_otg_input(
+      R"({"dofs":6,"synchronization":"phase","control_interface":"position","current_position":[-0.67)"
+      R"(151678524618852,40.158413844786203,8158.236748996298,30.761812085168525,-29.484456281813276,)"
+      R"(-7.8727837667967089],"current_velocity":[-9.0123668986325233e-08,-8.1575515878968989e-06,-0.)"
+      R"(0019860838520957052,-7.834929637382504e-06,6.8601770513144769e-06,1.7734469138117264e-06],"c)"
+      R"(urrent_acceleration":[0,0,-0,0,0,0],"target_position":[-1.041618680960618,6.6586093784923985)"
+      R"(,2.1840312153932704,-1.4131131427540682,-1.3124505284820245,-0.58994597066214272],"target_ve)"
+      R"(locity":[0,0,0,0,0,0],"max_velocity":[14.795773237315737,0.11257754654005997,0.0174499170620)"
+      R"(30314,0.17705897899205009,0.46434246650581384,0.1500470144703564],"max_acceleration":[4.3109)"
+      R"(126004595444,0.12532116004460805,64.101659783987898,0.16216035648822244,15.694706997216805,9)"
+      R"(.6706968334863923],"max_jerk":[0.93016846599518965,0.012923587634500968,5.5309258290311085,4)"
+      R"(.789067268723624,0.023222259464233768,0.01155066362102365],"min_velocity":[-26.0627840872683)"
+      R"(55,-0.051650348947371132,-0.0019860838520957052,-0.099218035672125796,-0.70325218516976862,-)"
+      R"(0.081780424364131757],"min_acceleration":[-0.53050390058789565,-0.078183030482225593,-53.842)"
+      R"(359823144164,-0.019923945957863533,-32.455402338956205,-17.460014737314218]})");
+  ASSERT_TRUE(parsed.ok) << parsed.error;
+  otg::Input timed = parsed.input;
+  timed.synchronization = otg::Synchronization::time;
+  otg::Trajectory phase(parsed.input.dofs()), time(timed.dofs());
+  ASSERT_FALSE(otg::is_error(otg::calculate(parsed.input, phase)));
+  ASSERT_FALSE(otg::is_error(otg::calculate(timed, time)));
+  EXPECT_NEAR(phase.duration, time.duration, 1e-12 * time.duration);
+  EXPECT_EQ(scenarios::check_trajectory(parsed.input, phase), "");
+}
+
 // A phase-synchronized motion with a minimum duration (found by the soak, seed 356): a DOF turns
 // from -vmax back to its start at +vmax in 4.35 s, and from its state 1.28 s in, the remainder is the
 // member that begins a blocked interval, the reduced minimum duration an ulp inside it. Time
