@@ -1936,9 +1936,12 @@ int distinct_durations(const Candidates& c, double* out) {
 // ---- Step 2 families (fixed duration T) ----
 
 struct Step2Context {
+  Step2Context(const State& s, double pf, double vf, double T, const DofLimits& l)
+      : s(s), pf(pf), vf(vf), T(T), l(l), rise(s, l.jerk, 1.0), fall(s, l.jerk, -1.0) {}
   State s;
   double pf, vf, T;
   DofLimits l;
+  StartArc rise, fall;  // the start arcs of changes that go up first and down first
 };
 
 // A member of the cruise family, evaluated: its velocity changes, the cruise and the end position
@@ -1949,6 +1952,8 @@ struct Cruise {
 };
 
 // Cruise family: velocity change to vc, cruise, velocity change to vf; the cruise fills the time.
+// The end position in closed form: the first change's start arc and its symmetric rest (StartArc),
+// the cruise, and the second change between zero accelerations, (vc + vf)/2 times its duration.
 // With `slope` given, the derivative of the end position in vc goes there: writing the end position
 // as p0 + vc·T + the two changes' ∫(v − vc) dt, each change of duration D and peak acceleration P
 // contributes |P|/(2J) − D to it (a plateau's or a peak's growth with vc), so the slope is
@@ -1956,12 +1961,16 @@ struct Cruise {
 Cruise cruise_member(const Step2Context& c, double vc, double* slope = nullptr) {
   Cruise m{velocity_change(c.s.velocity, c.s.acceleration, vc, c.l), velocity_change(vc, 0.0, c.vf, c.l), vc, 0.0,
            kNaN};
-  m.t4 = c.T - m.first.duration() - m.second.duration();
+  const double d1 = m.first.duration(), d2 = m.second.duration();
+  m.t4 = c.T - d1 - d2;
   if (m.t4 < 0.0) return m;
-  if (slope) *slope = m.t4 + (std::abs(m.first.peak) + std::abs(m.second.peak)) / (2.0 * c.l.jerk);
-  const State s3 = apply(c.s, m.first);
-  const State e = apply(integrate({s3.position, vc, 0.0}, 0.0, m.t4), m.second);
-  m.residual = e.position - c.pf;
+  const double J = c.l.jerk;
+  if (slope) *slope = m.t4 + (std::abs(m.first.peak) + std::abs(m.second.peak)) / (2.0 * J);
+  const bool up = m.first.j1 > 0.0;
+  const StartArc& arc = up ? c.rise : c.fall;
+  const double symmetric = d1 + (up ? c.s.acceleration : -c.s.acceleration) / J;
+  m.residual =
+      (c.s.position - c.pf) + arc.x_arc + 0.5 * (arc.v_zero + vc) * symmetric + vc * m.t4 + 0.5 * (vc + c.vf) * d2;
   return m;
 }
 

@@ -60,31 +60,43 @@ struct DofLimits {
   double vmax, vmin, amax, amin, jerk;
 };
 
-/// The end of a one-member direction's chain by velocity peak vp (dof_solver.cpp, peak_chain), in
+/// The arc that begins a time-optimal velocity change from `s` whose first arc has the sign of `d`
+/// (+1 or -1), jerk d·J, where it meets zero acceleration: before the start for d·a0 >= 0 (the arc
+/// from zero acceleration that led to a0), after it otherwise (the arc from a0 to zero). Its point
+/// of zero acceleration is at velocity v_zero, and a time-optimal change from there to a state of
+/// zero acceleration is point-symmetric: it covers its mean velocity times its duration (PeakChainEnd).
+/// So the change from `s` to (v, 0) covers x_arc + (v_zero + v)/2 · (D + d·a0/J) for its duration D:
+/// D + d·a0/J is the symmetric change's, and x_arc the arc's displacement, taken off or put before it.
+struct StartArc {
+  StartArc(const State& s, double J, double d) {
+    const double a0 = s.acceleration, t = std::abs(a0) / J;
+    v_zero = s.velocity - 0.5 * d * std::abs(a0) * t;  // a0²/(2J)
+    // ∓v0·t + a0·t²/3: the cubic's terms with d·J·t = ±a0 collected.
+    x_arc = (d * a0 >= 0.0 ? -s.velocity : s.velocity) * t + a0 * t * t * (1.0 / 3.0);
+  }
+  double v_zero;  ///< m/s
+  double x_arc;   ///< m
+};
+
+/// The end of a one-member direction's chain by velocity peak (dof_solver.cpp, peak_chain), in
 /// closed form: from `start` (in the direction's coordinates, with its limits), the time-optimal
 /// velocity change to (vp, 0) and then the one to (vf, 0), vp >= max(v_natural, vf). A time-optimal
 /// change between two states of zero acceleration is point-symmetric, so it covers its mean velocity
 /// times its duration, and its duration is 2P/J for a peak P = sqrt(J·Δv), Δv/A + A/J with a plateau
-/// at A. The descent is one; the rise is one from v_zero, where the arc between a0 and zero
-/// acceleration meets zero acceleration (before the start for a0 >= 0, after it for a0 < 0), with
-/// that arc's displacement taken off or put before it (x_arc, which depends on the start alone).
+/// at A. The descent is one; the rise is one from the start arc's v_zero (StartArc, first arc +J),
+/// with that arc's displacement x_arc, which depends on the start alone.
 struct PeakChainEnd {
   PeakChainEnd(const State& start, double pf, double vf, const DofLimits& l)
-      : J(l.jerk), amax(l.amax), amin_magnitude(-l.amin), vf(vf) {
-    const double v0 = start.velocity, a0 = start.acceleration, t = std::abs(a0) / J;
-    v_zero = v0 - a0 * a0 / (2.0 * J);
-    x_arc = a0 >= 0.0 ? -(v_zero * t + J * t * t * t / 6.0) : v0 * t + a0 * t * t / 2.0 + J * t * t * t / 6.0;
-    dp = pf - start.position;
-  }
+      : J(l.jerk), amax(l.amax), amin_magnitude(-l.amin), vf(vf), arc(start, l.jerk, 1.0), dp(pf - start.position) {}
   struct Point {
     double residual;   ///< end position - pf (m)
     double slope;      ///< of the residual in vp (s): vp·(1/P1 + 1/P2) + (P1 + P2)/(2J)
     double curvature;  ///< its derivative (s²/m)
   };
   Point at(double vp) const {
-    Point r{-dp + x_arc, 0.0, 0.0};
+    Point r{-dp + arc.x_arc, 0.0, 0.0};
     // The rise from v_zero and the descent to vf (vp >= both on the chain).
-    const double from[2] = {v_zero, vf}, limit[2] = {amax, amin_magnitude};
+    const double from[2] = {arc.v_zero, vf}, limit[2] = {amax, amin_magnitude};
     for (int k = 0; k < 2; ++k) {
       const double dv = std::max(0.0, vp - from[k]), A = limit[k];
       const bool plateau = J * dv > A * A;
@@ -98,7 +110,8 @@ struct PeakChainEnd {
     return r;
   }
   double J, amax, amin_magnitude, vf;  ///< the limits (amin as its magnitude) and the target velocity
-  double v_zero, x_arc, dp;            ///< see above (m/s, m, m)
+  StartArc arc;                        ///< the rise's start arc
+  double dp;                           ///< pf - the start position (m)
 };
 
 /// Step 1's bound on a direction: true when provably no member of the families whose first arc has

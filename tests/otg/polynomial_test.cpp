@@ -583,13 +583,13 @@ TEST(OtgClosedForms, PeakChainEndIsTheTwoVelocityChanges) {
       EXPECT_NEAR(at.residual, end.position - pf, tolerance) << what.str();
       // The slope against a central difference small against vp's distance from where a change has
       // zero duration (there the slope grows as 1/sqrt of that distance) and from the chain's ends.
-      const double h = 1e-4 * std::min({vp - lo, hi - vp, vp - m.vf, vp - chain.v_zero});
+      const double h = 1e-4 * std::min({vp - lo, hi - vp, vp - m.vf, vp - chain.arc.v_zero});
       if (h > 1e-9 * (1.0 + std::abs(vp))) {
         const double difference = (chain.at(vp + h).residual - chain.at(vp - h).residual) / (2.0 * h);
         EXPECT_NEAR(at.slope, difference, 1e-4 * std::abs(difference) + 1e-9 * (1.0 + extent) / h) << what.str();
       }
       ++checked;
-      with_plateau += J * (vp - m.vf) > m.l.amin * m.l.amin || J * (vp - chain.v_zero) > m.l.amax * m.l.amax;
+      with_plateau += J * (vp - m.vf) > m.l.amin * m.l.amin || J * (vp - chain.arc.v_zero) > m.l.amax * m.l.amax;
       from_negative += a0 < 0.0;
     }
   }
