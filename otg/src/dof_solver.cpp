@@ -16,8 +16,10 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstddef>
 #include <limits>
 #include <new>
+#include <type_traits>
 #include <utility>
 
 namespace reflexplan::otg::detail {
@@ -782,14 +784,38 @@ struct Prefix {
 };
 
 // The valid Step 1 solutions: the fastest profile, and every duration (for the blocked intervals).
+// Storage for a Profile that is not cleared: a Profile is an aggregate (an implicit-lifetime type),
+// so the byte array's storage holds one from its start, with indeterminate values until written.
+// Clearing its 640 bytes took two `rep stos`, a twentieth of Step 1's time in every DOF; reset() and
+// push() write what is read (segments [0, count)).
+class UnclearedProfile {
+ public:
+  UnclearedProfile() = default;
+  UnclearedProfile(const UnclearedProfile&) = delete;
+  UnclearedProfile& operator=(const UnclearedProfile&) = delete;
+  Profile& get() { return *std::launder(reinterpret_cast<Profile*>(bytes_)); }
+
+ private:
+  static_assert(std::is_aggregate_v<Profile> && std::is_trivially_copyable_v<Profile> &&
+                std::is_trivially_destructible_v<Profile>);
+  alignas(Profile) std::byte bytes_[sizeof(Profile)];
+};
+
 struct Candidates {
   static constexpr int kMax = 48;
-  explicit Candidates(Profile& out) : best(out) {}
+  explicit Candidates(Profile& out) : best(out), scratch(scratch_storage.get()) {}
+  Candidates(const Candidates&) = delete;
+  Candidates& operator=(const Candidates&) = delete;
   Profile& best;                // the caller's output (a Profile is large to clear and to copy)
   std::size_t best_prefix = 0;  // segments of `best` before its member (the brake)
   std::array<double, kMax> durations;
   int count = 0;
-  Profile scratch;  // the member being built (reused: a Profile is large to clear)
+
+ private:
+  UnclearedProfile scratch_storage;
+
+ public:
+  Profile& scratch;  // the member being built (reused; reset before each use)
 };
 
 // Whether a valid candidate of `duration` with `segments` segments becomes the fastest. Candidates
@@ -1034,9 +1060,9 @@ PeakChain peak_chain(const Step1Context& c, double near, double residual_lo, Pro
   double vp_best = vp, best = std::abs(e.residual);
   for (int it = 0; it < 24 && std::abs(e.residual) > exact; ++it) {
     (e.residual > 0.0 ? hi : lo) = vp;
-    double step = e.residual / e.slope;
     const double denominator = 2.0 * e.slope * e.slope - e.residual * e.curvature;
-    if (std::isfinite(e.curvature) && denominator > 0.0) step = 2.0 * e.residual * e.slope / denominator;
+    const bool halley = std::isfinite(e.curvature) && denominator > 0.0;  // else Newton's step
+    const double step = (halley ? 2.0 * e.residual * e.slope : e.residual) / (halley ? denominator : e.slope);
     double next = vp - step;
     // (A change of zero duration at vp, P = 0, gives no slope: bisected.)
     if (!(next > lo && next < hi) || !std::isfinite(e.slope)) next = 0.5 * (lo + hi);
@@ -1982,7 +2008,7 @@ Cruise cruise_member(const Step2Context& c, double vc, double* slope = nullptr) 
 double cruise_curvature(const Cruise& m) {
   auto k = [](const VelocityChange& v) {
     const double p = std::abs(v.peak);
-    return v.t2 > 0.0 ? 1.0 / p : 0.75 / p;
+    return (v.t2 > 0.0 ? 1.0 : 0.75) / p;  // one division
   };
   const double c1 = m.first.j1 > 0.0 ? -k(m.first) : k(m.first);
   const double c2 = m.second.j1 > 0.0 ? k(m.second) : -k(m.second);
@@ -2460,10 +2486,11 @@ bool fixed_time_position(const State& start, double pf, double vf, const DofLimi
       const double x1 = m1.vc, f1 = m1.residual;
       if (std::abs(f1) <= 2.0 * kEps * std::abs(x1) * slope) break;  // a step below an ulp of vc
       // Halley's step where the curvature is known (cubic convergence), else Newton's.
-      double step = f1 / slope;
+      // (One division either way, selected before it.)
       const double curvature = cruise_curvature(m1);
       const double denominator = 2.0 * slope * slope - f1 * curvature;
-      if (std::isfinite(curvature) && denominator > 0.0) step = 2.0 * f1 * slope / denominator;
+      const bool halley = std::isfinite(curvature) && denominator > 0.0;
+      const double step = (halley ? 2.0 * f1 * slope : f1) / (halley ? denominator : slope);
       double x2 = std::clamp(x1 - step, l.vmin, l.vmax), s2 = 0.0;
       Cruise m2 = cruise_member(c, x2, &s2);
       for (int back = 0; back < 8 && std::isnan(m2.residual); ++back) {
