@@ -350,13 +350,12 @@ struct Target {
 // The velocity where a segment from `s` passes zero acceleration strictly inside it (its velocity
 // extremum), into `v`; false when it has none there.
 bool interior_velocity_extremum(const State& s, const Segment& seg, double& v) {
-  // Only an acceleration heading towards zero crosses it (the signs first: most segments have none,
-  // and the division is slow).
+  // Only an acceleration heading towards zero crosses it, at -a/j: inside when |a| < |j|·duration
+  // (tested without the division, which is slow; most arcs that head there end on zero).
   const double a = s.acceleration, j = seg.jerk;
   if (!((a > 0.0 && j < 0.0) || (a < 0.0 && j > 0.0))) return false;
-  const double tz = -a / j;
-  if (!(tz > 0.0 && tz < seg.duration)) return false;
-  v = integrate(s, seg.jerk, tz).velocity;
+  if (!(std::abs(a) < std::abs(j) * seg.duration)) return false;
+  v = integrate(s, seg.jerk, -a / j).velocity;
   return true;
 }
 
@@ -576,28 +575,38 @@ VelocityChange single_arc_change(double a, double J) {
   return {0.0, 0.0, std::abs(a) / J, a > 0 ? J : -J, 0.0, a > 0 ? -J : J};
 }
 
-// The change when it is not snapped.
+// The change when it is not snapped. Its arcs' durations are multiples of 1/J, taken once beside
+// the peak's square root: a division on the path of every family evaluation costs more than the
+// rounding it saves. The natural velocity keeps a²/J, which the snapping rules and the direction
+// bounds share.
 [[gnu::always_inline]] inline VelocityChange velocity_change_unsnapped(double v, double a, double vt,
                                                                        const DofLimits& l) {
-  const double J = l.jerk;
+  const double J = l.jerk, iJ = 1.0 / J;
   const double v_natural = natural_velocity(v, a, a * a / J);
   VelocityChange c{};
   if (vt >= v_natural) {
     double peak = std::sqrt(std::max(0.0, J * (vt - v) + a * a / 2.0));
     if (peak > l.amax) {
-      c = {
-          (l.amax - a) / J, (vt - v - (2.0 * l.amax * l.amax - a * a) / (2.0 * J)) / l.amax, l.amax / J, J, l.amax, -J};
+      c = {(l.amax - a) * iJ,
+           (vt - v - (2.0 * l.amax * l.amax - a * a) * (0.5 * iJ)) / l.amax,
+           l.amax * iJ,
+           J,
+           l.amax,
+           -J};
     } else {
-      c = {(peak - a) / J, 0.0, peak / J, J, peak, -J};
+      c = {(peak - a) * iJ, 0.0, peak * iJ, J, peak, -J};
     }
   } else {
     double peak = -std::sqrt(std::max(0.0, J * (v - vt) + a * a / 2.0));
     if (peak < l.amin) {
-      c = {(a - l.amin) / J, (vt - v + (2.0 * l.amin * l.amin - a * a) / (2.0 * J)) / l.amin,
-           -l.amin / J,      -J,
-           l.amin,           J};
+      c = {(a - l.amin) * iJ,
+           (vt - v + (2.0 * l.amin * l.amin - a * a) * (0.5 * iJ)) / l.amin,
+           -l.amin * iJ,
+           -J,
+           l.amin,
+           J};
     } else {
-      c = {(a - peak) / J, 0.0, -peak / J, -J, peak, J};
+      c = {(a - peak) * iJ, 0.0, -peak * iJ, -J, peak, J};
     }
   }
   c.t1 = std::max(c.t1, 0.0);
@@ -1019,9 +1028,10 @@ double end_rounding(const Step1Context& c) {
 // the slope vp·(1/P1 + 1/P2) + (P1 + P2)/(2J), P1 and P2 the changes' peak accelerations (their
 // limits where they hold one), and where the direction has one member E rises through the target
 // once. So that member is the root of E(vp) = pf: Halley steps from vmax on E in closed form
-// (PeakChainEnd), kept in a bracket, take 4.0 evaluations after VEL's at vmax in the `ruckig`
+// (PeakChainEnd), kept in a bracket, take 4.0 evaluations after the one at vmax in the `ruckig`
 // family, and replace the families' searches there (the cruise's test, NONE's chain search, the
-// fits with plateaus where NONE has no member; docs/otg.md, Speed, session 17).
+// fits with plateaus where NONE has no member; docs/otg.md, Speed, session 17). VEL's boundary is
+// built from its velocity changes only where E(vmax) puts the target beyond it (session 18).
 
 enum class PeakChain {
   member,  // the chain's member, built into `out` (not yet validated)
@@ -1037,26 +1047,31 @@ PeakChain peak_chain(const Step1Context& c, double near, double residual_lo, Pro
   double lo = std::max(natural_velocity(c.s.velocity, a0, a0 * a0 / J), c.vf), hi = c.l.vmax;
   if (!(lo < hi)) return PeakChain::other;
   double vp = hi;
-  // At vmax, VEL's boundary: where the target lies beyond, VEL's member is it with its cruise.
-  const VelBoundary vel = vel_boundary(c);
-  if (!std::isfinite(vel.residual)) return PeakChain::other;
-  if (vel.has_cruise(c)) {
-    cruise = -vel.residual;
-    out.reset(c.s);
-    push_vel(out, c, vel);
-    return PeakChain::cruise;
+  // At vmax, VEL's boundary (in closed form): where the target lies beyond, VEL's member is it with
+  // its cruise, decided and built as family_vel does.
+  const PeakChainEnd end(c.s, c.pf, c.vf, c.l);
+  PeakChainEnd::Point e = end.at(vp);
+  if (!std::isfinite(e.residual)) return PeakChain::other;
+  if (e.residual <= 0.0) {
+    const VelBoundary vel = vel_boundary(c);
+    if (vel.has_cruise(c)) {
+      cruise = -vel.residual;
+      out.reset(c.s);
+      push_vel(out, c, vel);
+      return PeakChain::cruise;
+    }
+    if (!std::isfinite(vel.residual) || vel.residual <= near) return PeakChain::other;
+    e.residual = vel.residual;
+  } else if (e.residual <= near) {
+    return PeakChain::other;
   }
-  if (vel.residual <= near) return PeakChain::other;
   // The chain begins with the time-optimal change to vf itself (the rise to vf alone, or the arc to
   // zero acceleration and the descent), except from a0 < 0 with vf below v_natural, where it begins
   // with NONE's member whose peak is zero: a target at or before its start is not on it.
-  const PeakChainEnd end(c.s, c.pf, c.vf, c.l);
   if (a0 < 0.0 && lo > c.vf) residual_lo = end.at(lo).residual;
   if (!(residual_lo < -near)) return PeakChain::other;
   const double exact = end_rounding(c);
-  // Halley steps from vmax (the first from VEL's evaluation there), kept in [lo, hi].
-  PeakChainEnd::Point e = end.at(vp);
-  e.residual = vel.residual;
+  // Halley steps from vmax, kept in [lo, hi].
   double vp_best = vp, best = std::abs(e.residual);
   for (int it = 0; it < 24 && std::abs(e.residual) > exact; ++it) {
     (e.residual > 0.0 ? hi : lo) = vp;
@@ -1551,10 +1566,11 @@ class DirectionBound {
     const double T = T_;
     const double v_range = std::abs(v0) + std::abs(vf) + m.vmax - m.vmin;
     const double dv = 1e-9 * (1.0 + v_range);
-    const double a_least = std::min(m.amax, -m.amin);
-    const double time_gained = dv / a_least + 2.0 * std::sqrt(2.0 * dv / m.jerk) +
-                               T * std::max(limit_tolerance(m.amax), limit_tolerance(m.amin)) / a_least;
-    const double t_without_cruise = 3.0 * (m.amax - m.amin) / m.jerk + (v_range + 1.0) * 2.0 / a_least;
+    // (A margin, not a solution: reciprocals instead of five divisions.)
+    const double ia = 1.0 / std::min(m.amax, -m.amin), iJ = 1.0 / m.jerk;
+    const double time_gained =
+        dv * ia + 2.0 * std::sqrt(2.0 * dv * iJ) + T * std::max(limit_tolerance(m.amax), limit_tolerance(m.amin)) * ia;
+    const double t_without_cruise = 3.0 * (m.amax - m.amin) * iJ + (v_range + 1.0) * 2.0 * ia;
     const double rounding = 1e-6 * (1.0 + std::abs(pf_) + std::abs(s_.position) + (std::abs(v0) + std::abs(vf)) * T +
                                     (std::abs(a0) + m.amax - m.amin) * T * T);
     return v_range * time_gained + dv * t_without_cruise + rounding;
@@ -1963,11 +1979,23 @@ int distinct_durations(const Candidates& c, double* out) {
 
 struct Step2Context {
   Step2Context(const State& s, double pf, double vf, double T, const DofLimits& l)
-      : s(s), pf(pf), vf(vf), T(T), l(l), rise(s, l.jerk, 1.0), fall(s, l.jerk, -1.0) {}
+      : s(s),
+        pf(pf),
+        vf(vf),
+        T(T),
+        l(l),
+        rise(s, l.jerk, 1.0),
+        fall(s, l.jerk, -1.0),
+        v_natural(natural_velocity(s.velocity, s.acceleration, s.acceleration * s.acceleration / l.jerk)),
+        iJ(1.0 / l.jerk),
+        i_amax(1.0 / l.amax),
+        i_amin(-1.0 / l.amin) {}
   State s;
   double pf, vf, T;
   DofLimits l;
-  StartArc rise, fall;  // the start arcs of changes that go up first and down first
+  StartArc rise, fall;        // the start arcs of changes that go up first and down first
+  double v_natural;           // where a change from s goes up first (at or above) or down first
+  double iJ, i_amax, i_amin;  // 1/J, 1/amax, 1/|amin|
 };
 
 // A member of the cruise family, evaluated: its velocity changes, the cruise and the end position
@@ -1978,41 +2006,56 @@ struct Cruise {
 };
 
 // Cruise family: velocity change to vc, cruise, velocity change to vf; the cruise fills the time.
-// The end position in closed form: the first change's start arc and its symmetric rest (StartArc),
-// the cruise, and the second change between zero accelerations, (vc + vf)/2 times its duration.
-// With `slope` given, the derivative of the end position in vc goes there: writing the end position
-// as p0 + vc·T + the two changes' ∫(v − vc) dt, each change of duration D and peak acceleration P
-// contributes |P|/(2J) − D to it (a plateau's or a peak's growth with vc), so the slope is
-// t4 + (|P1| + |P2|)/(2J) > 0: the family's end position increases with vc.
-Cruise cruise_member(const Step2Context& c, double vc, double* slope = nullptr) {
+// Its end position in closed form: the first change's start arc and its symmetric rest (StartArc),
+// of duration d1s from the arc's v_zero; the cruise, t4; and the second change between zero
+// accelerations, (vc + vf)/2 times its duration d2. Relative to pf.
+double cruise_residual(const Step2Context& c, const StartArc& arc, double vc, double d1s, double t4, double d2) {
+  return (c.s.position - c.pf) + arc.x_arc + 0.5 * (arc.v_zero + vc) * d1s + vc * t4 + 0.5 * (vc + c.vf) * d2;
+}
+
+// The member at vc, from its velocity changes.
+Cruise cruise_member(const Step2Context& c, double vc) {
   Cruise m{velocity_change(c.s.velocity, c.s.acceleration, vc, c.l), velocity_change(vc, 0.0, c.vf, c.l), vc, 0.0,
            kNaN};
   const double d1 = m.first.duration(), d2 = m.second.duration();
   m.t4 = c.T - d1 - d2;
   if (m.t4 < 0.0) return m;
-  const double J = c.l.jerk;
-  if (slope) *slope = m.t4 + (std::abs(m.first.peak) + std::abs(m.second.peak)) / (2.0 * J);
-  const bool up = m.first.j1 > 0.0;
-  const StartArc& arc = up ? c.rise : c.fall;
-  const double symmetric = d1 + (up ? c.s.acceleration : -c.s.acceleration) / J;
-  m.residual =
-      (c.s.position - c.pf) + arc.x_arc + 0.5 * (arc.v_zero + vc) * symmetric + vc * m.t4 + 0.5 * (vc + c.vf) * d2;
+  const StartArc& arc = m.first.j1 > 0.0 ? c.rise : c.fall;
+  m.residual = cruise_residual(c, arc, vc, d1 + arc.lead, m.t4, d2);
   return m;
 }
 
-// The second derivative of the cruise family's end position in vc (see family_cruise): each change
-// contributes (|P|/(2J) - D)' = -D' + |P|'/(2J), which is ∓3/(4|P|) for a change without a plateau
-// (|P| = sqrt(J|Δv| + ...), D = 2|P|/J + const) and ∓1/|A| with one at the limit A (D = |Δv|/|A| +
-// const, P fixed): negative for the first change when it goes up, positive for the second when it
-// goes up. Infinite next to a change of zero time (where the family has a kink).
-double cruise_curvature(const Cruise& m) {
-  auto k = [](const VelocityChange& v) {
-    const double p = std::abs(v.peak);
-    return (v.t2 > 0.0 ? 1.0 : 0.75) / p;  // one division
-  };
-  const double c1 = m.first.j1 > 0.0 ? -k(m.first) : k(m.first);
-  const double c2 = m.second.j1 > 0.0 ? k(m.second) : -k(m.second);
-  return c1 + c2;
+// The cruise family's end position residual at vc (NaN without time to cruise), its slope and its
+// curvature in vc, from the changes' peaks alone: what Step 2's Halley steps need, without building
+// the velocity changes (cruise_member builds them for the member found). Each change is
+// point-symmetric from its start (the first from its start arc's v_zero, up where vc is at or above
+// the natural velocity), with peak P = sqrt(J·|Δv|), or a plateau at the limit A where J·|Δv| > A²,
+// and duration 2P/J, or |Δv|/A + A/J.
+// The slope: writing the end position as p0 + vc·T + the two changes' ∫(v − vc) dt, each change of
+// duration D and peak P contributes P/(2J) − D to it (a plateau's or a peak's growth with vc), so
+// the slope is t4 + (P1 + P2)/(2J) > 0: the family's end position increases with vc. Its derivative,
+// the curvature: each change contributes (P/(2J) − D)' = −D' + P'/(2J), ∓3/(4P) without a plateau
+// (P = sqrt(J|Δv|), D = 2P/J) and ∓1/A with one (D = |Δv|/A + const): negative for the first change
+// when it goes up, positive for the second when it goes up; infinite next to a change of zero time,
+// where the family has a kink.
+struct CruisePoint {
+  double residual, slope, curvature;
+};
+CruisePoint cruise_end(const Step2Context& c, double vc) {
+  const double J = c.l.jerk;
+  const bool up1 = vc >= c.v_natural, up2 = c.vf >= vc;
+  const StartArc& arc = up1 ? c.rise : c.fall;
+  const double A1 = up1 ? c.l.amax : -c.l.amin, iA1 = up1 ? c.i_amax : c.i_amin;
+  const double A2 = up2 ? c.l.amax : -c.l.amin, iA2 = up2 ? c.i_amax : c.i_amin;
+  const double dv1 = std::abs(vc - arc.v_zero), dv2 = std::abs(c.vf - vc);
+  const bool plateau1 = J * dv1 > A1 * A1, plateau2 = J * dv2 > A2 * A2;
+  const double P1 = plateau1 ? A1 : std::sqrt(J * dv1), P2 = plateau2 ? A2 : std::sqrt(J * dv2);
+  const double d1 = plateau1 ? dv1 * iA1 + A1 * c.iJ : 2.0 * P1 * c.iJ;  // from v_zero
+  const double d2 = plateau2 ? dv2 * iA2 + A2 * c.iJ : 2.0 * P2 * c.iJ;
+  const double t4 = c.T - (d1 - arc.lead) - d2;
+  if (t4 < 0.0) return {kNaN, 0.0, 0.0};
+  const double k1 = (plateau1 ? 1.0 : 0.75) / P1, k2 = (plateau2 ? 1.0 : 0.75) / P2;
+  return {cruise_residual(c, arc, vc, d1, t4, d2), t4 + (P1 + P2) * (0.5 * c.iJ), (up1 ? -k1 : k1) + (up2 ? k2 : -k2)};
 }
 
 // Appends the segments of an evaluated member (residual not NaN) to `out`.
@@ -2474,32 +2517,31 @@ bool fixed_time_position(const State& start, double pf, double vf, const DofLimi
 
   {
     // Most synchronized DOFs cruise at about their average velocity: Halley steps on the cruise
-    // family from there (its slope and curvature in closed form, see cruise_member and
-    // cruise_curvature) usually end on a valid member before any search, until the residual is at
-    // the rounding of the positions. A step into the velocities without a cruise (NaN) is halved
-    // back towards the last member.
+    // family from there, on its end in closed form (cruise_end), usually end on a valid member
+    // before any search, until the residual is at the rounding of the positions. A step into the
+    // velocities without a cruise (NaN) is halved back towards the last member. The member is then
+    // built from its velocity changes (cruise_member).
     const Step2Context c{s, pf, vf, Tm, l};
-    double slope = 0.0;
-    Cruise m1 = cruise_member(c, std::clamp((pf - s.position) / std::max(Tm, 1e-300), l.vmin, l.vmax), &slope);
+    double vc = std::clamp((pf - s.position) / std::max(Tm, 1e-300), l.vmin, l.vmax);
+    CruisePoint e = cruise_end(c, vc);
     const double exact = 2.0 * kEps * std::max(std::abs(pf), std::abs(s.position));
-    for (int it = 0; it < 12 && std::isfinite(m1.residual) && std::abs(m1.residual) > exact && slope > 0.0; ++it) {
-      const double x1 = m1.vc, f1 = m1.residual;
-      if (std::abs(f1) <= 2.0 * kEps * std::abs(x1) * slope) break;  // a step below an ulp of vc
-      // Halley's step where the curvature is known (cubic convergence), else Newton's.
-      // (One division either way, selected before it.)
-      const double curvature = cruise_curvature(m1);
-      const double denominator = 2.0 * slope * slope - f1 * curvature;
-      const bool halley = std::isfinite(curvature) && denominator > 0.0;
-      const double step = (halley ? 2.0 * f1 * slope : f1) / (halley ? denominator : slope);
-      double x2 = std::clamp(x1 - step, l.vmin, l.vmax), s2 = 0.0;
-      Cruise m2 = cruise_member(c, x2, &s2);
-      for (int back = 0; back < 8 && std::isnan(m2.residual); ++back) {
-        x2 = 0.5 * (x1 + x2);
-        m2 = cruise_member(c, x2, &s2);
+    for (int it = 0; it < 12 && std::isfinite(e.residual) && std::abs(e.residual) > exact && e.slope > 0.0; ++it) {
+      if (std::abs(e.residual) <= 2.0 * kEps * std::abs(vc) * e.slope) break;  // a step below an ulp of vc
+      // Halley's step where the curvature is finite (cubic convergence), else Newton's; one
+      // division either way, selected before it.
+      const double denominator = 2.0 * e.slope * e.slope - e.residual * e.curvature;
+      const bool halley = std::isfinite(e.curvature) && denominator > 0.0;
+      const double step = (halley ? 2.0 * e.residual * e.slope : e.residual) / (halley ? denominator : e.slope);
+      double x2 = std::clamp(vc - step, l.vmin, l.vmax);
+      CruisePoint e2 = cruise_end(c, x2);
+      for (int back = 0; back < 8 && std::isnan(e2.residual); ++back) {
+        x2 = 0.5 * (vc + x2);
+        e2 = cruise_end(c, x2);
       }
-      if (x2 == x1 || !(std::abs(m2.residual) < std::abs(f1))) break;
-      m1 = m2, slope = s2;
+      if (x2 == vc || !(std::abs(e2.residual) < std::abs(e.residual))) break;
+      vc = x2, e = e2;
     }
+    const Cruise m1 = cruise_member(c, vc);
     // Taken only when it hits the target to rounding: a member that only comes close (the root lies
     // just beyond the family, e.g. at a cruise of -1e-9 s) is left to the searches below, which find
     // the exact member elsewhere; a trajectory that ends off its target by more than rounding is not

@@ -65,17 +65,20 @@ struct DofLimits {
 /// from zero acceleration that led to a0), after it otherwise (the arc from a0 to zero). Its point
 /// of zero acceleration is at velocity v_zero, and a time-optimal change from there to a state of
 /// zero acceleration is point-symmetric: it covers its mean velocity times its duration (PeakChainEnd).
-/// So the change from `s` to (v, 0) covers x_arc + (v_zero + v)/2 · (D + d·a0/J) for its duration D:
-/// D + d·a0/J is the symmetric change's, and x_arc the arc's displacement, taken off or put before it.
+/// So the change from `s` to (v, 0) covers x_arc + (v_zero + v)/2 · (D + lead) for its duration D:
+/// D + lead (lead = d·a0/J) is the symmetric change's, and x_arc the arc's displacement, taken off
+/// or put before it.
 struct StartArc {
   StartArc(const State& s, double J, double d) {
     const double a0 = s.acceleration, t = std::abs(a0) / J;
     v_zero = s.velocity - 0.5 * d * std::abs(a0) * t;  // a0²/(2J)
     // ∓v0·t + a0·t²/3: the cubic's terms with d·J·t = ±a0 collected.
     x_arc = (d * a0 >= 0.0 ? -s.velocity : s.velocity) * t + a0 * t * t * (1.0 / 3.0);
+    lead = d * a0 >= 0.0 ? t : -t;
   }
   double v_zero;  ///< m/s
   double x_arc;   ///< m
+  double lead;    ///< d·a0/J (s): how long the symmetric change runs before the start (< 0: after)
 };
 
 /// The end of a one-member direction's chain by velocity peak (dof_solver.cpp, peak_chain), in
@@ -87,12 +90,21 @@ struct StartArc {
 /// with that arc's displacement x_arc, which depends on the start alone.
 struct PeakChainEnd {
   PeakChainEnd(const State& start, double pf, double vf, const DofLimits& l)
-      : J(l.jerk), amax(l.amax), amin_magnitude(-l.amin), vf(vf), arc(start, l.jerk, 1.0), dp(pf - start.position) {}
+      : J(l.jerk),
+        amax(l.amax),
+        amin_magnitude(-l.amin),
+        vf(vf),
+        arc(start, l.jerk, 1.0),
+        dp(pf - start.position),
+        iJ(1.0 / l.jerk),
+        iA{1.0 / l.amax, -1.0 / l.amin} {}
   struct Point {
     double residual;   ///< end position - pf (m)
     double slope;      ///< of the residual in vp (s): vp·(1/P1 + 1/P2) + (P1 + P2)/(2J)
     double curvature;  ///< its derivative (s²/m)
   };
+  /// One division per change without a plateau (1/P); the rest multiplies by reciprocals taken
+  /// once, since the Halley steps on E wait for each evaluation.
   Point at(double vp) const {
     Point r{-dp + arc.x_arc, 0.0, 0.0};
     // The rise from v_zero and the descent to vf (vp >= both on the chain).
@@ -100,18 +112,19 @@ struct PeakChainEnd {
     for (int k = 0; k < 2; ++k) {
       const double dv = std::max(0.0, vp - from[k]), A = limit[k];
       const bool plateau = J * dv > A * A;
-      const double P = plateau ? A : std::sqrt(J * dv);
-      const double duration = plateau ? dv / A + A / J : 2.0 * P / J;
+      const double P = plateau ? A : std::sqrt(J * dv), iP = plateau ? iA[k] : 1.0 / P;
+      const double duration = plateau ? dv * iA[k] + A * iJ : 2.0 * P * iJ;
       r.residual += 0.5 * (from[k] + vp) * duration;
-      r.slope += vp / P + P / (2.0 * J);
+      r.slope += vp * iP + 0.5 * P * iJ;
       // Without a plateau P moves with vp: P' = J/(2P).
-      r.curvature += plateau ? 1.0 / P : 1.25 / P - vp * J / (2.0 * P * P * P);
+      r.curvature += plateau ? iP : iP * (1.25 - 0.5 * vp * J * iP * iP);
     }
     return r;
   }
   double J, amax, amin_magnitude, vf;  ///< the limits (amin as its magnitude) and the target velocity
   StartArc arc;                        ///< the rise's start arc
   double dp;                           ///< pf - the start position (m)
+  double iJ, iA[2];                    ///< 1/J and the reciprocals of the limits
 };
 
 /// Step 1's bound on a direction: true when provably no member of the families whose first arc has

@@ -598,6 +598,50 @@ TEST(OtgClosedForms, PeakChainEndIsTheTwoVelocityChanges) {
   EXPECT_GT(from_negative, 200);
 }
 
+// The start arc of a velocity change (StartArc, behind Step 2's cruise family and the peak chain)
+// against the time-optimal velocity change itself, built and integrated by the velocity interface's
+// Step 1, to any velocity within the limits (up and down, from either sign of a0): the change covers
+// x_arc + (v_zero + v)/2 · (D + lead). It fails with the arc taken before the start where it is
+// after it (or the other way round), or with the lead's sign flipped.
+TEST(OtgClosedForms, StartArcGivesTheVelocityChangesEnd) {
+  REFLEXPLAN_SEEDED(29);
+  Step1Draws draws(seed);
+  std::mt19937_64 g(seed);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  long checked = 0, down = 0, arc_after = 0;
+  for (int trial = 0; trial < 4000; ++trial) {
+    Step1Draw p;
+    if (!draws.next(p)) continue;
+    const double v = p.l.vmin + (p.l.vmax - p.l.vmin) * U(g);
+    Profile change;
+    ASSERT_TRUE(time_optimal_velocity(p.s, v, p.l, change));
+    if (change.count == 0) continue;
+    // Up (first arc +J) to a velocity at or above the natural one; its first segment is a hold
+    // from a0 = amax (either sign counts next to the natural velocity, where the arc is the change).
+    const double d = v >= p.s.velocity + p.s.acceleration * std::abs(p.s.acceleration) / (2.0 * p.l.jerk) ? 1.0 : -1.0;
+    const StartArc arc(p.s, p.l.jerk, d);
+    const double covered = arc.x_arc + 0.5 * (arc.v_zero + v) * (change.duration() + arc.lead);
+    const State& end = change.ends[change.count - 1];
+    double span = 0.0;
+    for (std::size_t k = 0; k < change.count; ++k) {
+      const State& from = k ? change.ends[k - 1] : change.start;
+      span += std::max(std::abs(from.velocity), std::abs(change.ends[k].velocity)) * change.segments[k].duration;
+    }
+    std::ostringstream what;
+    what.precision(17);
+    what << "trial " << trial << ": v0 " << p.s.velocity << " a0 " << p.s.acceleration << " to " << v << "; limits a ["
+         << p.l.amin << ", " << p.l.amax << "] j " << p.l.jerk;
+    EXPECT_NEAR(p.s.position + covered, end.position, 1e-12 * (1.0 + std::abs(end.position) + span)) << what.str();
+    ++checked;
+    down += d < 0.0;
+    arc_after += d * p.s.acceleration < 0.0;
+  }
+  std::printf("checked %ld, %ld down first, %ld with the arc after the start\n", checked, down, arc_after);
+  EXPECT_GT(checked, 1500);
+  EXPECT_GT(down, 500);
+  EXPECT_GT(arc_after, 300);
+}
+
 // Step 1's direction bound from a state moving forward (DirectionBound): what is left of a member's
 // last descent once its velocity passes zero, the time-optimal change from (0, a), a <= 0, to
 // (vf, 0), runs back no farther than the one from (0, 0), with or without the plateau at amin.
