@@ -575,38 +575,28 @@ VelocityChange single_arc_change(double a, double J) {
   return {0.0, 0.0, std::abs(a) / J, a > 0 ? J : -J, 0.0, a > 0 ? -J : J};
 }
 
-// The change when it is not snapped. Its arcs' durations are multiples of 1/J, taken once beside
-// the peak's square root: a division on the path of every family evaluation costs more than the
-// rounding it saves. The natural velocity keeps a²/J, which the snapping rules and the direction
-// bounds share.
+// The change when it is not snapped.
 [[gnu::always_inline]] inline VelocityChange velocity_change_unsnapped(double v, double a, double vt,
                                                                        const DofLimits& l) {
-  const double J = l.jerk, iJ = 1.0 / J;
+  const double J = l.jerk;
   const double v_natural = natural_velocity(v, a, a * a / J);
   VelocityChange c{};
   if (vt >= v_natural) {
     double peak = std::sqrt(std::max(0.0, J * (vt - v) + a * a / 2.0));
     if (peak > l.amax) {
-      c = {(l.amax - a) * iJ,
-           (vt - v - (2.0 * l.amax * l.amax - a * a) * (0.5 * iJ)) / l.amax,
-           l.amax * iJ,
-           J,
-           l.amax,
-           -J};
+      c = {
+          (l.amax - a) / J, (vt - v - (2.0 * l.amax * l.amax - a * a) / (2.0 * J)) / l.amax, l.amax / J, J, l.amax, -J};
     } else {
-      c = {(peak - a) * iJ, 0.0, peak * iJ, J, peak, -J};
+      c = {(peak - a) / J, 0.0, peak / J, J, peak, -J};
     }
   } else {
     double peak = -std::sqrt(std::max(0.0, J * (v - vt) + a * a / 2.0));
     if (peak < l.amin) {
-      c = {(a - l.amin) * iJ,
-           (vt - v + (2.0 * l.amin * l.amin - a * a) * (0.5 * iJ)) / l.amin,
-           -l.amin * iJ,
-           -J,
-           l.amin,
-           J};
+      c = {(a - l.amin) / J, (vt - v + (2.0 * l.amin * l.amin - a * a) / (2.0 * J)) / l.amin,
+           -l.amin / J,      -J,
+           l.amin,           J};
     } else {
-      c = {(a - peak) * iJ, 0.0, -peak * iJ, -J, peak, J};
+      c = {(a - peak) / J, 0.0, -peak / J, -J, peak, J};
     }
   }
   c.t1 = std::max(c.t1, 0.0);
