@@ -463,9 +463,12 @@ TEST(OtgProperty, LineFedBackAfterHoursIsKept) {
 // Velocity-interface problems whose Variant B brake, from amin at a jerk of 0.02 m/s³, swings a
 // DOF's velocity through 1.5e6-2.1e6 m/s over hours (the soak, seeds 287 and 299). States on the
 // last arcs carry 1.6e-9 m/s of that swing's rounding, which the remainder took for a velocity
-// change: recalculations 99 s and 36 s before the end took 0.5-0.6 ms longer.
+// change: recalculations 99 s and 36 s before the end took 0.5-0.6 ms longer. Seed 87 problem
+// 150407 (1.9e5 m/s, from -505 m/s² at 0.012 m/s³) passes with the rounding these builds give; with
+// 1/J taken in the velocity change (session 18, reverted), its state 163,287 s in was 6.6e-9 m/s off
+// the last arc's end, beyond the 4e-9 allowed, and the recalculation took 1.5 ms longer.
 TEST(OtgProperty, LastArcsAfterAVelocitySwingOfMegametresPerSecondAreTheirRemainders) {
-  expect_soak_problems_pass({{287, 173276}, {299, 75224}});
+  expect_soak_problems_pass({{287, 173276}, {299, 75224}, {87, 150407}});
 }
 
 // Five DOFs on the last arcs of a 727 s motion (the soak, seed 145, with a rule since dropped),
