@@ -782,7 +782,6 @@ struct Prefix {
   double duration;    // s, summed in the order Profile::duration() sums
 };
 
-// The valid Step 1 solutions: the fastest profile, and every duration (for the blocked intervals).
 // Storage for a Profile that is not cleared: a Profile is an aggregate (an implicit-lifetime type),
 // so the byte array's storage holds one from its start, with indeterminate values until written.
 // Clearing its 640 bytes took two `rep stos`, a twentieth of Step 1's time in every DOF; reset() and
@@ -800,6 +799,7 @@ class UnclearedProfile {
   alignas(Profile) std::byte bytes_[sizeof(Profile)];
 };
 
+// The valid Step 1 solutions: the fastest profile, and every duration (for the blocked intervals).
 struct Candidates {
   static constexpr int kMax = 48;
   explicit Candidates(Profile& out) : best(out), scratch(scratch_storage.get()) {}
@@ -1006,6 +1006,15 @@ bool family_vel(const Step1Context& c, Profile& out, double* cruise_distance = n
   return true;
 }
 
+// The step to take from a residual f with its slope and curvature: Halley's where the curvature is
+// finite and the step's denominator positive (cubic convergence), else Newton's. One division
+// either way, its operands selected first.
+double halley_step(double f, double slope, double curvature) {
+  const double denominator = 2.0 * slope * slope - f * curvature;
+  const bool halley = std::isfinite(curvature) && denominator > 0.0;
+  return (halley ? 2.0 * f * slope : f) / (halley ? denominator : slope);
+}
+
 // The rounding of a member's end position relative to the target: that of the positions themselves.
 double end_rounding(const Step1Context& c) {
   return 2.0 * kEps * (std::abs(c.pf) + std::abs(c.s.position));
@@ -1065,10 +1074,7 @@ PeakChain peak_chain(const Step1Context& c, double near, double residual_lo, Pro
   double vp_best = vp, best = std::abs(e.residual);
   for (int it = 0; it < 24 && std::abs(e.residual) > exact; ++it) {
     (e.residual > 0.0 ? hi : lo) = vp;
-    const double denominator = 2.0 * e.slope * e.slope - e.residual * e.curvature;
-    const bool halley = std::isfinite(e.curvature) && denominator > 0.0;  // else Newton's step
-    const double step = (halley ? 2.0 * e.residual * e.slope : e.residual) / (halley ? denominator : e.slope);
-    double next = vp - step;
+    double next = vp - halley_step(e.residual, e.slope, e.curvature);
     // (A change of zero duration at vp, P = 0, gives no slope: bisected.)
     if (!(next > lo && next < hi) || !std::isfinite(e.slope)) next = 0.5 * (lo + hi);
     // Converged to what vp resolves (the residual's own rounding may stay above `exact`).
@@ -2517,12 +2523,7 @@ bool fixed_time_position(const State& start, double pf, double vf, const DofLimi
     const double exact = 2.0 * kEps * std::max(std::abs(pf), std::abs(s.position));
     for (int it = 0; it < 12 && std::isfinite(e.residual) && std::abs(e.residual) > exact && e.slope > 0.0; ++it) {
       if (std::abs(e.residual) <= 2.0 * kEps * std::abs(vc) * e.slope) break;  // a step below an ulp of vc
-      // Halley's step where the curvature is finite (cubic convergence), else Newton's; one
-      // division either way, selected before it.
-      const double denominator = 2.0 * e.slope * e.slope - e.residual * e.curvature;
-      const bool halley = std::isfinite(e.curvature) && denominator > 0.0;
-      const double step = (halley ? 2.0 * e.residual * e.slope : e.residual) / (halley ? denominator : e.slope);
-      double x2 = std::clamp(vc - step, l.vmin, l.vmax);
+      double x2 = std::clamp(vc - halley_step(e.residual, e.slope, e.curvature), l.vmin, l.vmax);
       CruisePoint e2 = cruise_end(c, x2);
       for (int back = 0; back < 8 && std::isnan(e2.residual); ++back) {
         x2 = 0.5 * (vc + x2);
