@@ -2023,10 +2023,9 @@ Cruise cruise_member(const Step2Context& c, double vc) {
 
 // The cruise family's end position residual at vc (NaN without time to cruise), its slope and its
 // curvature in vc, from the changes' peaks alone: what Step 2's Halley steps need, without building
-// the velocity changes (cruise_member builds them for the member found). Each change is
-// point-symmetric from its start (the first from its start arc's v_zero, up where vc is at or above
-// the natural velocity), with peak P = sqrt(J·|Δv|), or a plateau at the limit A where J·|Δv| > A²,
-// and duration 2P/J, or |Δv|/A + A/J.
+// the velocity changes (cruise_member builds them for the member found). Each change is a
+// SymmetricChange from its start (the first from its start arc's v_zero, up where vc is at or above
+// the natural velocity).
 // The slope: writing the end position as p0 + vc·T + the two changes' ∫(v − vc) dt, each change of
 // duration D and peak P contributes P/(2J) − D to it (a plateau's or a peak's growth with vc), so
 // the slope is t4 + (P1 + P2)/(2J) > 0: the family's end position increases with vc. Its derivative,
@@ -2043,14 +2042,12 @@ CruisePoint cruise_end(const Step2Context& c, double vc) {
   const StartArc& arc = up1 ? c.rise : c.fall;
   const double A1 = up1 ? c.l.amax : -c.l.amin, iA1 = up1 ? c.i_amax : c.i_amin;
   const double A2 = up2 ? c.l.amax : -c.l.amin, iA2 = up2 ? c.i_amax : c.i_amin;
-  const double dv1 = std::abs(vc - arc.v_zero), dv2 = std::abs(c.vf - vc);
-  const bool plateau1 = J * dv1 > A1 * A1, plateau2 = J * dv2 > A2 * A2;
-  const double P1 = plateau1 ? A1 : std::sqrt(J * dv1), P2 = plateau2 ? A2 : std::sqrt(J * dv2);
-  const double d1 = plateau1 ? dv1 * iA1 + A1 * c.iJ : 2.0 * P1 * c.iJ;  // from v_zero
-  const double d2 = plateau2 ? dv2 * iA2 + A2 * c.iJ : 2.0 * P2 * c.iJ;
+  const SymmetricChange first(std::abs(vc - arc.v_zero), A1, iA1, J, c.iJ);  // from v_zero
+  const SymmetricChange second(std::abs(c.vf - vc), A2, iA2, J, c.iJ);
+  const double P1 = first.peak, P2 = second.peak, d1 = first.duration, d2 = second.duration;
   const double t4 = c.T - (d1 - arc.lead) - d2;
   if (t4 < 0.0) return {kNaN, 0.0, 0.0};
-  const double k1 = (plateau1 ? 1.0 : 0.75) / P1, k2 = (plateau2 ? 1.0 : 0.75) / P2;
+  const double k1 = (first.plateau ? 1.0 : 0.75) / P1, k2 = (second.plateau ? 1.0 : 0.75) / P2;
   return {cruise_residual(c, arc, vc, d1, t4, d2), t4 + (P1 + P2) * (0.5 * c.iJ), (up1 ? -k1 : k1) + (up2 ? k2 : -k2)};
 }
 

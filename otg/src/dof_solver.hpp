@@ -81,13 +81,25 @@ struct StartArc {
   double lead;    ///< d·a0/J (s): how long the symmetric change runs before the start (< 0: after)
 };
 
+/// A time-optimal velocity change by dv >= 0 (m/s) between two states of zero acceleration, under
+/// the acceleration limit A (m/s², with iA = 1/A) and the jerk limit J (m/s³, iJ = 1/J): it is
+/// point-symmetric, with peak acceleration P = sqrt(J·dv) and duration 2P/J, or, where J·dv > A²,
+/// a plateau at P = A and duration dv/A + A/J. So it covers its mean velocity times its duration.
+struct SymmetricChange {
+  SymmetricChange(double dv, double A, double iA, double J, double iJ)
+      : plateau(J * dv > A * A),
+        peak(plateau ? A : std::sqrt(J * dv)),
+        duration(plateau ? dv * iA + A * iJ : 2.0 * peak * iJ) {}
+  bool plateau;     ///< whether it holds the limit A
+  double peak;      ///< P (m/s²)
+  double duration;  ///< s
+};
+
 /// The end of a one-member direction's chain by velocity peak (dof_solver.cpp, peak_chain), in
 /// closed form: from `start` (in the direction's coordinates, with its limits), the time-optimal
-/// velocity change to (vp, 0) and then the one to (vf, 0), vp >= max(v_natural, vf). A time-optimal
-/// change between two states of zero acceleration is point-symmetric, so it covers its mean velocity
-/// times its duration, and its duration is 2P/J for a peak P = sqrt(J·Δv), Δv/A + A/J with a plateau
-/// at A. The descent is one; the rise is one from the start arc's v_zero (StartArc, first arc +J),
-/// with that arc's displacement x_arc, which depends on the start alone.
+/// velocity change to (vp, 0) and then the one to (vf, 0), vp >= max(v_natural, vf). The descent is
+/// a SymmetricChange; the rise is one from the start arc's v_zero (StartArc, first arc +J), with
+/// that arc's displacement x_arc, which depends on the start alone.
 struct PeakChainEnd {
   PeakChainEnd(const State& start, double pf, double vf, const DofLimits& l)
       : J(l.jerk),
@@ -110,14 +122,12 @@ struct PeakChainEnd {
     // The rise from v_zero and the descent to vf (vp >= both on the chain).
     const double from[2] = {arc.v_zero, vf}, limit[2] = {amax, amin_magnitude};
     for (int k = 0; k < 2; ++k) {
-      const double dv = std::max(0.0, vp - from[k]), A = limit[k];
-      const bool plateau = J * dv > A * A;
-      const double P = plateau ? A : std::sqrt(J * dv), iP = plateau ? iA[k] : 1.0 / P;
-      const double duration = plateau ? dv * iA[k] + A * iJ : 2.0 * P * iJ;
-      r.residual += 0.5 * (from[k] + vp) * duration;
+      const SymmetricChange change(std::max(0.0, vp - from[k]), limit[k], iA[k], J, iJ);
+      const double P = change.peak, iP = change.plateau ? iA[k] : 1.0 / P;
+      r.residual += 0.5 * (from[k] + vp) * change.duration;
       r.slope += vp * iP + 0.5 * P * iJ;
       // Without a plateau P moves with vp: P' = J/(2P).
-      r.curvature += plateau ? iP : iP * (1.25 - 0.5 * vp * J * iP * iP);
+      r.curvature += change.plateau ? iP : iP * (1.25 - 0.5 * vp * J * iP * iP);
     }
     return r;
   }

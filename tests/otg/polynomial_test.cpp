@@ -323,7 +323,7 @@ Step1Draw in_direction(const Step1Draw& p, double d) {
 }
 class Step1Draws {
  public:
-  explicit Step1Draws(std::uint64_t seed) : g_(seed) {}
+  explicit Step1Draws(std::uint64_t seed) : g_(seed), extra_(seed) {}
   // False when the draw is not a state Step 1 sees (a trial to skip).
   bool next(Step1Draw& p) {
     auto limit = [&] { return std::pow(10.0, -2.0 + 4.0 * U_(g_)); };
@@ -337,9 +337,12 @@ class Step1Draws {
     const double v_natural = p.s.velocity + p.s.acceleration * std::abs(p.s.acceleration) / (2.0 * p.l.jerk);
     return v_natural <= p.l.vmax && v_natural >= p.l.vmin;
   }
+  // A uniform number in [0, 1) for what a test draws besides the problems (a stream of its own, so
+  // that the problems stay those of the seed).
+  double uniform() { return U_(extra_); }
 
  private:
-  std::mt19937_64 g_;
+  std::mt19937_64 g_, extra_;
   std::uniform_real_distribution<double> U_{0.0, 1.0};
 };
 
@@ -538,6 +541,17 @@ TEST(OtgClosedForms, ChainsEndInOrderWhereTheDirectionHasOneMember) {
       chains, falling_back, falling_back_forward, falling_back_low_peak, stopping_targets, stopping_beyond_lowest_peak);
 }
 
+// The distance a profile covers as rounding sees it (m): each segment's larger end speed times its
+// duration, summed.
+double span_of(const Profile& q) {
+  double span = 0.0;
+  for (std::size_t k = 0; k < q.count; ++k) {
+    const State& from = k ? q.ends[k - 1] : q.start;
+    span += std::max(std::abs(from.velocity), std::abs(q.ends[k].velocity)) * q.segments[k].duration;
+  }
+  return span;
+}
+
 // The peak chain's end in closed form (PeakChainEnd, Step 1 in a direction with one member) against
 // the two velocity changes it stands for, built and integrated by the velocity interface's Step 1:
 // its end position to rounding, and its slope against central differences. It fails with the arc
@@ -546,8 +560,6 @@ TEST(OtgClosedForms, ChainsEndInOrderWhereTheDirectionHasOneMember) {
 TEST(OtgClosedForms, PeakChainEndIsTheTwoVelocityChanges) {
   REFLEXPLAN_SEEDED(23);
   Step1Draws draws(seed);
-  std::mt19937_64 g(seed);
-  std::uniform_real_distribution<double> U(0.0, 1.0);
   long checked = 0, with_plateau = 0, from_negative = 0;
   for (int trial = 0; trial < 4000; ++trial) {
     Step1Draw p;
@@ -557,7 +569,7 @@ TEST(OtgClosedForms, PeakChainEndIsTheTwoVelocityChanges) {
       const double J = m.l.jerk, a0 = m.s.acceleration;
       const double lo = std::max(m.s.velocity + a0 * std::abs(a0) / (2.0 * J), m.vf), hi = m.l.vmax;
       if (!(lo < hi)) continue;
-      const double vp = lo + (hi - lo) * U(g), pf = 4.0 * (2.0 * U(g) - 1.0);
+      const double vp = lo + (hi - lo) * draws.uniform(), pf = 4.0 * (2.0 * draws.uniform() - 1.0);
       Profile rise, descent;
       ASSERT_TRUE(time_optimal_velocity(m.s, vp, m.l, rise));
       const State top = rise.count ? rise.ends[rise.count - 1] : m.s;
@@ -566,14 +578,10 @@ TEST(OtgClosedForms, PeakChainEndIsTheTwoVelocityChanges) {
       const PeakChainEnd chain(m.s, pf, m.vf, m.l);
       const PeakChainEnd::Point at = chain.at(vp);
       // Rounding grows with the positions passed and the distance covered (velocity times time).
-      double extent = std::abs(m.s.position) + std::abs(pf), span = 0.0;
-      for (const Profile* q : {&rise, &descent}) {
-        for (std::size_t k = 0; k < q->count; ++k) {
-          const State& from = k ? q->ends[k - 1] : q->start;
-          extent = std::max(extent, std::abs(q->ends[k].position));
-          span += std::max(std::abs(from.velocity), std::abs(q->ends[k].velocity)) * q->segments[k].duration;
-        }
-      }
+      double extent = std::abs(m.s.position) + std::abs(pf);
+      for (const Profile* q : {&rise, &descent})
+        for (std::size_t k = 0; k < q->count; ++k) extent = std::max(extent, std::abs(q->ends[k].position));
+      const double span = span_of(rise) + span_of(descent);
       const double tolerance = 1e-12 * (1.0 + extent + span);
       std::ostringstream what;
       what.precision(17);
@@ -606,13 +614,11 @@ TEST(OtgClosedForms, PeakChainEndIsTheTwoVelocityChanges) {
 TEST(OtgClosedForms, StartArcGivesTheVelocityChangesEnd) {
   REFLEXPLAN_SEEDED(29);
   Step1Draws draws(seed);
-  std::mt19937_64 g(seed);
-  std::uniform_real_distribution<double> U(0.0, 1.0);
   long checked = 0, down = 0, arc_after = 0;
   for (int trial = 0; trial < 4000; ++trial) {
     Step1Draw p;
     if (!draws.next(p)) continue;
-    const double v = p.l.vmin + (p.l.vmax - p.l.vmin) * U(g);
+    const double v = p.l.vmin + (p.l.vmax - p.l.vmin) * draws.uniform();
     Profile change;
     ASSERT_TRUE(time_optimal_velocity(p.s, v, p.l, change));
     if (change.count == 0) continue;
@@ -622,11 +628,7 @@ TEST(OtgClosedForms, StartArcGivesTheVelocityChangesEnd) {
     const StartArc arc(p.s, p.l.jerk, d);
     const double covered = arc.x_arc + 0.5 * (arc.v_zero + v) * (change.duration() + arc.lead);
     const State& end = change.ends[change.count - 1];
-    double span = 0.0;
-    for (std::size_t k = 0; k < change.count; ++k) {
-      const State& from = k ? change.ends[k - 1] : change.start;
-      span += std::max(std::abs(from.velocity), std::abs(change.ends[k].velocity)) * change.segments[k].duration;
-    }
+    const double span = span_of(change);
     std::ostringstream what;
     what.precision(17);
     what << "trial " << trial << ": v0 " << p.s.velocity << " a0 " << p.s.acceleration << " to " << v << "; limits a ["
