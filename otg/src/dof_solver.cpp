@@ -1070,16 +1070,27 @@ PeakChain peak_chain(const Step1Context& c, double near, double residual_lo, Pro
   if (a0 < 0.0 && lo > c.vf) residual_lo = end.at(lo).residual;
   if (!(residual_lo < -near)) return PeakChain::other;
   const double exact = end_rounding(c);
-  // Halley steps from vmax, kept in [lo, hi].
+  // Halley steps from vmax, kept in [lo, hi]. From a residual within 1e-6 of the positions, one
+  // Halley step lands at their rounding (the error cubes; in the `ruckig` family, 99.5 % of such
+  // steps end within 2 units in their last place): the member there is built at once and confirmed
+  // by its own end, without evaluating E again (where it is not, the families decide).
+  const double converging = 1e-6 * (1.0 + std::abs(c.pf) + std::abs(c.s.position));
   double vp_best = vp, best = std::abs(e.residual);
+  bool stepped = false;  // to vp_best from a converging residual, unevaluated
   for (int it = 0; it < 24 && std::abs(e.residual) > exact; ++it) {
     (e.residual > 0.0 ? hi : lo) = vp;
     double next = vp - halley_step(e.residual, e.slope, e.curvature);
     // (A change of zero duration at vp, P = 0, gives no slope: bisected.)
-    if (!(next > lo && next < hi) || !std::isfinite(e.slope)) next = 0.5 * (lo + hi);
+    const bool bisected = !(next > lo && next < hi) || !std::isfinite(e.slope);
+    if (bisected) next = 0.5 * (lo + hi);
     // Converged to what vp resolves (the residual's own rounding may stay above `exact`).
     if (next == vp || !(std::abs(next - vp) > 2.0 * kEps * std::abs(vp)) || !(hi - lo > 4.0 * kEps * std::abs(hi)))
       break;
+    if (!bisected && std::abs(e.residual) <= converging) {
+      vp_best = next;
+      stepped = true;
+      break;
+    }
     vp = next;
     e = end.at(vp);
     if (std::abs(e.residual) < best) best = std::abs(e.residual), vp_best = vp;
@@ -1087,7 +1098,13 @@ PeakChain peak_chain(const Step1Context& c, double near, double residual_lo, Pro
   out.reset(c.s);
   push(out, velocity_change(c.s.velocity, a0, vp_best, c.l), vp_best);
   push(out, velocity_change(vp_best, 0.0, c.vf, c.l), c.vf);
-  return PeakChain::member;
+  // The member is taken where it ends within a tenth of the accuracy of the target (and the
+  // rounding of the positions). Beyond, vp cannot place the end: where the descent is a tiny change
+  // at a large speed, E's slope is vp/P2 (1.8e5 s for a change of 3.2e-7 m/s at 84.7 m/s), and one
+  // unit in the last place of vp moves the end by 2.6e-9 m: the families decide (seed 492 problem
+  // 113801, a member 1.5e-8 m off after a brake at vmax and a reversal to vmin over 6,630 s).
+  const double placed = stepped ? 8.0 * exact : 1e-9 * std::max(1.0, std::abs(c.pf)) + 8.0 * exact;
+  return std::abs(out.end().position - c.pf) <= placed ? PeakChain::member : PeakChain::other;
 }
 
 // Records a validated member (built in coordinates mirrored by d, after `prefix`) as a candidate: the
@@ -1590,8 +1607,10 @@ bool one_member_in_direction(const State& s, double pf, double vf, const DofLimi
 
 namespace {
 
-void step1_polynomial(const Prefix& prefix, const State& s, double pf, double vf, const DofLimits& l,
-                      const ChangeToTarget& change, Candidates& found) {
+// (Called once; inlined by hand, as GCC did before it grew.)
+[[gnu::always_inline]] inline void step1_polynomial(const Prefix& prefix, const State& s, double pf, double vf,
+                                                    const DofLimits& l, const ChangeToTarget& change,
+                                                    Candidates& found) {
   const Target target{pf, vf, true};
   const DirectionBound bound(s, pf, vf, l, change);
   for (double d : {+1.0, -1.0}) {
@@ -2517,10 +2536,25 @@ bool fixed_time_position(const State& start, double pf, double vf, const DofLimi
     const Step2Context c{s, pf, vf, Tm, l};
     double vc = std::clamp((pf - s.position) / std::max(Tm, 1e-300), l.vmin, l.vmax);
     CruisePoint e = cruise_end(c, vc);
-    const double exact = 2.0 * kEps * std::max(std::abs(pf), std::abs(s.position));
+    const double scale = std::max(std::abs(pf), std::abs(s.position));
+    const double exact = 2.0 * kEps * scale;
+    // From a residual within 1e-6 of the positions one Halley step lands at their rounding (as in
+    // peak_chain; 98 % of such steps in the `ruckig` family): the member there is built at once and
+    // confirmed by its own residual, without evaluating the closed form again.
+    const double converging = 1e-6 * std::max(1.0, scale);
+    Cruise m1{};
+    bool built = false;
     for (int it = 0; it < 12 && std::isfinite(e.residual) && std::abs(e.residual) > exact && e.slope > 0.0; ++it) {
       if (std::abs(e.residual) <= 2.0 * kEps * std::abs(vc) * e.slope) break;  // a step below an ulp of vc
       double x2 = std::clamp(vc - halley_step(e.residual, e.slope, e.curvature), l.vmin, l.vmax);
+      if (std::abs(e.residual) <= converging && x2 != vc) {
+        m1 = cruise_member(c, x2);
+        if (std::abs(m1.residual) <= exact) {
+          vc = x2;
+          built = true;
+          break;
+        }
+      }
       CruisePoint e2 = cruise_end(c, x2);
       for (int back = 0; back < 8 && std::isnan(e2.residual); ++back) {
         x2 = 0.5 * (vc + x2);
@@ -2529,7 +2563,7 @@ bool fixed_time_position(const State& start, double pf, double vf, const DofLimi
       if (x2 == vc || !(std::abs(e2.residual) < std::abs(e.residual))) break;
       vc = x2, e = e2;
     }
-    const Cruise m1 = cruise_member(c, vc);
+    if (!built) m1 = cruise_member(c, vc);
     // Taken only when it hits the target to rounding: a member that only comes close (the root lies
     // just beyond the family, e.g. at a cruise of -1e-9 s) is left to the searches below, which find
     // the exact member elsewhere; a trajectory that ends off its target by more than rounding is not

@@ -898,6 +898,19 @@ TEST(OtgProperty, TinyMotionsFromRestAtTheTargetAreReproduced) {
       0.003);
 }
 
+// At vmax with a small acceleration (a Variant B brake), then a reversal to the velocity limit's
+// opposite at the acceleration limit over 6,630 s, back to the start position: the peak chain's
+// member has a descent of 3.2e-7 m/s at 84.7 m/s, where one unit in the last place of its velocity
+// peak moves the end by 2.6e-9 m, and it ended 1.5e-8 m off the target (found by the soak, seed 492
+// problem 113801). Such a chain is left to the families, whose member ends on it.
+TEST(OtgProperty, PeakChainThatCannotPlaceItsEndIsLeftToTheFamilies) {
+  const Solved r = solve_line(
+      R"({"dofs":1,"synchronization":"phase","current_position":[1.2636572855204817],"current_velocity":[84.681477799597872],"current_acceleration":[0.00091390665291307682],"target_position":[1.2636572855204817],"target_velocity":[-84.681477799597872],"max_velocity":[84.681477799597872],"max_acceleration":[0.033926092248701877],"max_jerk":[0.66812713535348711],"min_velocity":[-127.61407059410185],"min_acceleration":[-0.025543711502783978]})");
+  ASSERT_TRUE(r.ok);
+  EXPECT_EQ(scenarios::check_trajectory(r.input, r.trajectory), "");
+  EXPECT_NEAR(r.trajectory.profiles[0].end().position, r.input.target_position[0], 1e-9);
+}
+
 // A state 1.7 s before the end of a motion that ends on its velocity limit (vf = vmin), on its
 // last arcs: its acceleration runs out 2.5e-11 m/s beyond the limit (found by the soak, seed 14,
 // from a 80 s edge-family motion). That is within the tolerance the limits are held to, so it is not
