@@ -1035,8 +1035,8 @@ double end_rounding(const Step1Context& c) {
 enum class PeakChain {
   member,  // the chain's member, built into `out` (not yet validated)
   cruise,  // VEL's member (as family_vel builds it) in `out`: the target lies beyond the chain's end
-  other,   // next to its end, or before the chain (a first arc that stays below zero acceleration,
-           // from a0 < 0): the families decide
+  other,   // next to its end, before the chain (a first arc that stays below zero acceleration,
+           // from a0 < 0), or a member vp cannot place on the target: the families decide
 };
 
 // `residual_lo` is where the time-optimal change to vf ends relative to the target (in the direction's
