@@ -213,6 +213,21 @@ int find_roots(F& f, double lo, double hi, double* roots) {
     }
     if (fa != 0.0 && fb != 0.0 && ((fa > 0) != (fb > 0))) add(refine_root(f, xs[k], xs[k + 1], fa, fb));
   }
+  // A root on a grid point (a family's boundary member, e.g. the empty profile of a start at rest
+  // relative to the target velocity on its target) gives its cells no sign to compare, and one more
+  // root inside such a cell was missed: the sign is taken just inside it (seed 695 problem 189008,
+  // the 0.68 s loop of a DOF at its target with vf = 5.3e-4 m/s, whose blocked interval [0, 0.68 s]
+  // was then not reported and Step 2 was asked for a duration inside it).
+  for (int k = 0; k < kGrid; ++k) {
+    if (fs[k] != 0.0) continue;
+    for (int nb : {k - 1, k + 1}) {
+      if (nb < 0 || nb >= kGrid || std::isnan(fs[nb]) || fs[nb] == 0.0) continue;
+      const double x_in = xs[k] + 1e-9 * (xs[nb] - xs[k]);
+      const double f_in = f(x_in);
+      if (std::isnan(f_in) || f_in == 0.0 || (f_in > 0) == (fs[nb] > 0)) continue;
+      add(nb > k ? refine_root(f, x_in, xs[nb], f_in, fs[nb]) : refine_root(f, xs[nb], x_in, fs[nb], f_in));
+    }
+  }
   // A pair of roots inside the first or last cell: |f| smallest at the interval's end.
   for (int k : {0, kGrid - 1}) {
     const int nb = k == 0 ? 1 : kGrid - 2;

@@ -898,6 +898,26 @@ TEST(OtgProperty, TinyMotionsFromRestAtTheTargetAreReproduced) {
       0.003);
 }
 
+// A DOF on its target at its target velocity (5.3e-4 m/s) and zero acceleration: its minimum is 0,
+// and the next profile that ends there is a loop of 0.68 s (-J, +J, -J), so every duration in
+// between is blocked. The families' search found the empty profile on a grid point and missed the
+// loop inside that grid cell, so no blocked interval was reported, and with a minimum duration of
+// 0.017 s Step 2 was asked for a blocked duration: error_synchronization (found by the soak, seed
+// 695 problem 189008).
+TEST(OtgProperty, DofOnItsTargetAtSpeedReportsTheLoopsBlockedInterval) {
+  const Solved r = solve_line(
+      R"({"dofs":2,"synchronization":"phase","current_position":[-3.6545641427945119,4.8744413738943386],"current_velocity":[-0.0068819209727951905,0.00053342751253261482],"current_acceleration":[0,0],"target_position":[-3.6545641427945119,4.8744413738943386],"target_velocity":[-0.0068819209727951905,0.00053342751253261482],"max_velocity":[0.82118967047826519,10.683753018355276],"max_acceleration":[1.5904623732042151,39.607670812293414],"max_jerk":[0.04453710679269101,0.036774042450313689],"enabled":[false,true],"minimum_duration":0.017137391241351607})");
+  ASSERT_TRUE(r.ok);
+  EXPECT_EQ(scenarios::check_trajectory(r.input, r.trajectory), "");
+  ASSERT_EQ(r.trajectory.blocked_intervals[1].count, 1u);
+  EXPECT_EQ(r.trajectory.blocked_intervals[1].intervals[0].begin, 0.0);
+  // The loop -J, +J, -J for t, 2t, t falls behind a cruise at vf by 2·J·t³, which is vf·4t when it
+  // ends on the target: t = sqrt(2·vf/J). The synchronized duration is its end.
+  const double vf = r.input.target_velocity[1], J = r.input.max_jerk[1];
+  EXPECT_NEAR(r.trajectory.blocked_intervals[1].intervals[0].end, 4.0 * std::sqrt(2.0 * vf / J), 1e-9);
+  EXPECT_NEAR(r.trajectory.duration, 4.0 * std::sqrt(2.0 * vf / J), 1e-9);
+}
+
 // At vmax with a small acceleration (a Variant B brake), then a reversal to the velocity limit's
 // opposite at the acceleration limit over 6,630 s, back to the start position: the peak chain's
 // member has a descent of 3.2e-7 m/s at 84.7 m/s, where one unit in the last place of its velocity
