@@ -633,11 +633,12 @@ State apply(const State& s, const VelocityChange& c) {
 
 // The time-optimal velocity change from a start to the target velocity, and where it ends, under
 // both snapping rules (as velocity_change gives them): Step 1's direction bound takes the plain one,
-// the remainder candidate the one snapped by the past's rounding. They differ only where exactly
-// one rule snaps; else it is computed once.
+// the remainder candidate the one snapped by the past's rounding first (final_velocity_change).
+// They differ only where exactly one rule snaps; else it is computed once.
 struct ChangeToTarget {
   VelocityChange plain, past;
   State plain_end, past_end;
+  bool rules_differ;  // exactly one rule snaps
   ChangeToTarget(const State& s, double vf, const DofLimits& l) {
     const bool snap_plain = snaps_to_single_arc(s.velocity, s.acceleration, vf, l, false);
     const bool snap_past = snaps_to_single_arc(s.velocity, s.acceleration, vf, l, true);
@@ -647,7 +648,8 @@ struct ChangeToTarget {
     };
     plain = change(snap_plain);
     plain_end = apply(s, plain);
-    if (snap_plain == snap_past) {
+    rules_differ = snap_plain != snap_past;
+    if (!rules_differ) {
       past = plain;
       past_end = plain_end;
     } else {
@@ -1953,11 +1955,11 @@ void step1_candidates(const Prefix& prefix, const State& s, double pf, double vf
 // took 0.37 ms for the 0.42 ms left).
 enum class ChangeFit { refused, on_target, near_miss };
 
-// Builds the velocity change into `m` (from `s`) and judges it as above.
-ChangeFit final_velocity_change(const State& s, double pf, double vf, const DofLimits& l,
-                                const ChangeToTarget& to_target, Profile& m) {
-  const VelocityChange& change = to_target.past;
-  const State& e = to_target.past_end;
+// Builds one rule's velocity change (`change`, ending at `e`) into `m` (from `s`) and judges it as
+// above.
+[[gnu::always_inline]] inline ChangeFit judge_velocity_change(const State& s, double pf, double vf, const DofLimits& l,
+                                                              const VelocityChange& change, const State& e,
+                                                              bool past_rounding, Profile& m) {
   const double T = change.duration();
   const double rounding =
       4.0 * kEps * (std::abs(s.position) + std::abs(s.velocity) * T + std::abs(s.acceleration) * T * T + std::abs(pf));
@@ -1974,7 +1976,7 @@ ChangeFit final_velocity_change(const State& s, double pf, double vf, const DofL
     // when that difference is small (4 ulps of 28.57 m/s on a 4e-7 m/s change: 4e-9 m).
     const double dv = 4.0 * kEps * std::max(std::abs(s.velocity), std::abs(vf));
     const State moved = {s.position, s.velocity + dv, s.acceleration};
-    const State e2 = apply(moved, velocity_change(moved.velocity, moved.acceleration, vf, l, true));
+    const State e2 = apply(moved, velocity_change(moved.velocity, moved.acceleration, vf, l, past_rounding));
     own += std::abs(e2.position - e.position);
   }
   if (!(miss <= past + own)) return ChangeFit::refused;
@@ -1987,6 +1989,26 @@ ChangeFit final_velocity_change(const State& s, double pf, double vf, const DofL
   if (m.count > 0) m.snap_end({m.end().position, vf, 0.0});
   const double floor = change.t1 < 0.01 * T ? 1e-12 * target_scale : 1024.0 * kEps * target_scale;
   return miss > own + floor && miss > 1e-3 * motion_extent(m) ? ChangeFit::near_miss : ChangeFit::on_target;
+}
+
+// The plain rule's change, out of line: it is rare, and the past's change is judged in line (the
+// two as calls cost 42 instructions per DOF).
+[[gnu::noinline]] ChangeFit judge_plain_change(const State& s, double pf, double vf, const DofLimits& l,
+                                               const ChangeToTarget& to_target, Profile& m) {
+  return judge_velocity_change(s, pf, vf, l, to_target.plain, to_target.plain_end, false, m);
+}
+
+// The change snapped by the past's rounding; where that one is refused and the plain rule gives
+// another, the plain change. A velocity difference within the past's rounding is not always
+// rounding: where the jerk is small against the acceleration limit (amax²/J of 3.8e5 m/s against
+// 1.2 m/s), the allowance reaches 1e-9 m/s, and the arc that difference needs still lasts 8 µs.
+// Snapped, the change missed by 1.9e-5 m; the plain one, 2.5 ms long, ended 3.5e-12 m off, and
+// without it the families' next member took 39 s (seed 717: 165 s instead of 2.5 ms).
+ChangeFit final_velocity_change(const State& s, double pf, double vf, const DofLimits& l,
+                                const ChangeToTarget& to_target, Profile& m) {
+  const ChangeFit past = judge_velocity_change(s, pf, vf, l, to_target.past, to_target.past_end, true, m);
+  if (past != ChangeFit::refused || !to_target.rules_differ) return past;
+  return judge_plain_change(s, pf, vf, l, to_target, m);
 }
 
 // Sorted distinct durations of the candidates (near-equal ones merged).

@@ -931,6 +931,22 @@ TEST(OtgProperty, PeakChainThatCannotPlaceItsEndIsLeftToTheFamilies) {
   EXPECT_NEAR(r.trajectory.profiles[0].end().position, r.input.target_position[0], 1e-9);
 }
 
+// A state 2.5 ms before the end of a 9.9 ms phase-synchronized motion (found by the soak, seed 717
+// problem 176300), on its last arc: its natural velocity is 9.9e-10 m/s above vf. Against amax²/J
+// of 3.8e5 m/s that is within the past's rounding, but the arc it needs lasts 8 µs: the change
+// snapped to the single arc missed the target by 1.9e-5 m, and the families' next member took 39 s.
+// The remainder is the plain velocity change: a descent to -sqrt(J·(v - vf) + a²/2) and back.
+TEST(OtgProperty, LastArcJustAboveTheTargetVelocityEndsWithThePlainChange) {
+  const Solved r = solve_line(
+      R"({"dofs":1,"current_position":[-8.0734426864496349],"current_velocity":[1.2210210214845858],"current_acceleration":[-6.3386923905521579e-05],"target_position":[-8.0704042837814605],"target_velocity":[1.2210209421220075],"max_velocity":[7.6593615825842525],"max_acceleration":[98.472778285429882],"max_jerk":[0.025633617041926977]})");
+  ASSERT_TRUE(r.ok);
+  EXPECT_EQ(scenarios::check_trajectory(r.input, r.trajectory), "");
+  const double v = r.input.current_velocity[0], a = r.input.current_acceleration[0];
+  const double vf = r.input.target_velocity[0], J = r.input.max_jerk[0];
+  const double peak = -std::sqrt(J * (v - vf) + a * a / 2.0);
+  EXPECT_NEAR(r.trajectory.min_durations[0], (a - 2.0 * peak) / J, 1e-9);
+}
+
 // A state 1.7 s before the end of a motion that ends on its velocity limit (vf = vmin), on its
 // last arcs: its acceleration runs out 2.5e-11 m/s beyond the limit (found by the soak, seed 14,
 // from a 80 s edge-family motion). That is within the tolerance the limits are held to, so it is not
