@@ -1991,10 +1991,10 @@ enum class ChangeFit { refused, on_target, near_miss };
   return miss > own + floor && miss > 1e-3 * motion_extent(m) ? ChangeFit::near_miss : ChangeFit::on_target;
 }
 
-// The plain rule's change, out of line: it is rare, and the past's change is judged in line (the
-// two as calls cost 42 instructions per DOF).
-[[gnu::noinline]] ChangeFit judge_plain_change(const State& s, double pf, double vf, const DofLimits& l,
-                                               const ChangeToTarget& to_target, Profile& m) {
+// The plain rule's change, out of line and cold: it is rare, and the past's change is judged in
+// line (the two as calls cost 42 instructions per DOF; not marked cold, the build ran 1-3 % slower).
+[[gnu::noinline, gnu::cold]] ChangeFit judge_plain_change(const State& s, double pf, double vf, const DofLimits& l,
+                                                          const ChangeToTarget& to_target, Profile& m) {
   return judge_velocity_change(s, pf, vf, l, to_target.plain, to_target.plain_end, false, m);
 }
 
