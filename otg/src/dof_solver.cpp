@@ -2513,6 +2513,12 @@ bool arrive_then_cruise(const State& start, double pf, double vf, const DofLimit
   const double f = excess(lo, &arrive);
   if (std::isnan(f)) return false;
   const double tau = T - arrive.duration();
+  // With vf != 0 the cruise takes up the excess left at lo, which is a root's rounding only where
+  // the excess is continuous there. At a jump the cruise would move the end by vf times the jump:
+  // a DOF on its target at vf = vmin, whose shifted targets all lie one 0.041 s loop behind it,
+  // cruised the whole 15 µs and ended 1.8e-8 m off, within the end check below but not
+  // reproducible from its own states (seed 849). At rest (vf = 0) the wait is exact.
+  if (vf != 0.0 && f > 1e-9 * std::max(1.0, T)) return false;
   const State e = arrive.end();
   arrive.push(tau, 0.0, {e.position + vf * tau, vf, 0.0});
   // The arrival is a validated Step 1 profile and the cruise is within the limits; the end must

@@ -947,6 +947,28 @@ TEST(OtgProperty, LastArcJustAboveTheTargetVelocityEndsWithThePlainChange) {
   EXPECT_NEAR(r.trajectory.min_durations[0], (a - 2.0 * peak) / J, 1e-9);
 }
 
+// DOF 0 on its target at its target velocity, which is its velocity limit (vf = vmin), with DOF 1
+// a 15 µs tiny motion (found by the soak, seed 849 problem 109577). DOF 0 can end on its target
+// only at once or after a loop of 0.041 s. Step 2's last resort (arrive, then cruise at vf) ended
+// its bisection on a jump of the excess and cruised the whole 15 µs, 1.8e-8 m off the target
+// (within the issue's accuracy at 4.68 m), and a recalculation 4.6 µs in took the loop: 0.041 s.
+// The synchronized duration is now the loop's end, and it is reproduced from a state along it.
+TEST(OtgProperty, DofOnItsTargetAtItsVelocityLimitIsNotCruisedOffIt) {
+  const Solved r = solve_line(
+      R"({"dofs":2,"synchronization":"time","current_position":[4.6818316449151469,-2.8828397583539052],"current_velocity":[-0.001188895812351356,0],"current_acceleration":[0,-0.00050647219922489092],"target_position":[4.6818316449151469,-2.8828397583539052],"target_velocity":[-0.001188895812351356,0],"max_velocity":[0.010413916990516976,16.242570638825576],"max_acceleration":[0.71274568799957905,0.014501160852723169],"max_jerk":[59.895051383250944,81.51655116953863],"min_velocity":[-0.001188895812351356,-34.975159001212397],"min_acceleration":[-0.087080237226150867,-0.033952968150133482]})");
+  ASSERT_TRUE(r.ok);
+  EXPECT_EQ(scenarios::check_trajectory(r.input, r.trajectory), "");
+  const double pf = r.input.target_position[0];
+  EXPECT_NEAR(r.trajectory.profiles[0].end().position, pf, 1e-12 * std::abs(pf));
+  const double t = 4.6330258979685836e-06;
+  otg::Input mid = r.input;
+  r.trajectory.at_time(t, mid.current_position, mid.current_velocity, mid.current_acceleration);
+  otg::Trajectory rest(mid.dofs());
+  std::string reason;
+  ASSERT_FALSE(otg::is_error(otg::calculate(mid, rest, &reason))) << reason;
+  EXPECT_NEAR(rest.duration, r.trajectory.duration - t, 1e-9);
+}
+
 // A state 1.7 s before the end of a motion that ends on its velocity limit (vf = vmin), on its
 // last arcs: its acceleration runs out 2.5e-11 m/s beyond the limit (found by the soak, seed 14,
 // from a 80 s edge-family motion). That is within the tolerance the limits are held to, so it is not
