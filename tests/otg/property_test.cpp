@@ -65,6 +65,22 @@ Solved solve_line(const char* line) {
   return r;
 }
 
+// `r` recalculated from its own state at time `t` (criterion iv); `ok` is false (and the test has
+// failed) when that calculation fails.
+Solved recalculated_at(const Solved& r, double t) {
+  Solved rest;
+  rest.input = r.input;
+  r.trajectory.at_time(t, rest.input.current_position, rest.input.current_velocity, rest.input.current_acceleration);
+  rest.trajectory = otg::Trajectory(rest.input.dofs());
+  std::string reason;
+  if (otg::is_error(otg::calculate(rest.input, rest.trajectory, &reason))) {
+    ADD_FAILURE() << reason << " (from t = " << t << ")";
+    return rest;
+  }
+  rest.ok = true;
+  return rest;
+}
+
 TEST(OtgProperty, RuckigFamilyAllOptions) {
   run_problems(
       "ruckig/all", 1, problem_count(30000),
@@ -736,12 +752,9 @@ TEST(OtgProperty, SoakProblemsOnTheLimitsAndFedBackOnALinePass) {
   const otg::Profile& profile = r.trajectory.profiles[0];
   for (std::size_t k = 0; k < profile.count; ++k) EXPECT_GE(profile.ends[k].velocity, -vmax - 1e-13 * vmax) << k;
   const double t = 6.3991333548748965;
-  otg::Input mid = r.input;
-  r.trajectory.at_time(t, mid.current_position.data(), mid.current_velocity.data(), mid.current_acceleration.data());
-  otg::Trajectory rest(1);
-  std::string reason;
-  ASSERT_FALSE(otg::is_error(otg::calculate(mid, rest, &reason))) << reason;
-  EXPECT_NEAR(rest.duration, r.trajectory.duration - t, 1e-9 * r.trajectory.duration);
+  const Solved rest = recalculated_at(r, t);
+  ASSERT_TRUE(rest.ok);
+  EXPECT_NEAR(rest.trajectory.duration, r.trajectory.duration - t, 1e-9 * r.trajectory.duration);
 }
 
 // Found by the soak (seed 113 problem 105446, 6 DOFs; failed before the fix): DOF 1 cruises at
@@ -961,12 +974,9 @@ TEST(OtgProperty, DofOnItsTargetAtItsVelocityLimitIsNotCruisedOffIt) {
   const double pf = r.input.target_position[0];
   EXPECT_NEAR(r.trajectory.profiles[0].end().position, pf, 1e-12 * std::abs(pf));
   const double t = 4.6330258979685836e-06;
-  otg::Input mid = r.input;
-  r.trajectory.at_time(t, mid.current_position, mid.current_velocity, mid.current_acceleration);
-  otg::Trajectory rest(mid.dofs());
-  std::string reason;
-  ASSERT_FALSE(otg::is_error(otg::calculate(mid, rest, &reason))) << reason;
-  EXPECT_NEAR(rest.duration, r.trajectory.duration - t, 1e-9);
+  const Solved rest = recalculated_at(r, t);
+  ASSERT_TRUE(rest.ok);
+  EXPECT_NEAR(rest.trajectory.duration, r.trajectory.duration - t, 1e-9);
 }
 
 // A state 1.7 s before the end of a motion that ends on its velocity limit (vf = vmin), on its
