@@ -2341,31 +2341,60 @@ class Deferred {
   bool engaged_ = false;
 };
 
+// A walk along one member of a blend, by the time left in its current segment and the time into
+// it (empty segments skipped); past its end it holds its end state's acceleration.
+class BlendCursor {
+ public:
+  explicit BlendCursor(const Profile& p) : p_(p) { skip_empty(); }
+  bool done() const { return k_ >= p_.count; }
+  double left() const { return done() ? std::numeric_limits<double>::infinity() : left_; }
+  double jerk() const { return done() ? 0.0 : p_.segments[k_].jerk; }
+  // Moves on by d <= left(); returns the member's state there (a segment's stored end at its end).
+  State advance(double d) {
+    if (done()) {
+      into_ += d;
+      return integrate(p_.end(), 0.0, into_);
+    }
+    if (d >= left_) {
+      const State e = p_.ends[k_];
+      ++k_;
+      into_ = 0.0;
+      skip_empty();
+      return e;
+    }
+    into_ += d;
+    left_ -= d;
+    return integrate(k_ ? p_.ends[k_ - 1] : p_.start, p_.segments[k_].jerk, into_);
+  }
+
+ private:
+  void skip_empty() {
+    while (k_ < p_.count && !(p_.segments[k_].duration > 0.0)) ++k_;
+    if (!done()) left_ = p_.segments[k_].duration;
+  }
+  const Profile& p_;
+  std::size_t k_ = 0;
+  double left_ = 0.0, into_ = 0.0;
+};
+
 Profile blend(const Profile& a, const Profile& b, double lambda) {
   // Jerk λ·j_a(t) + (1-λ)·j_b(t) on the union of both breakpoint sets; the states at the
-  // breakpoints are the same convex combination of both members' exact states.
+  // breakpoints are the same convex combination of both members' exact states. A piece lasts the
+  // shorter of the times left in both members' segments: as a difference of instants from the
+  // start it is known only to their rounding (5.8e-11 s at 5e5 s), and a ramp at J that much off
+  // leaves its plateau's acceleration off by J times it, which whoever integrates the segments
+  // holds for the whole plateau (seed 880: 2.6e-13 m/s² for 5,739 s, 4.3e-6 m at the end).
   Profile r;
   r.reset(a.start);
-  const double T = a.duration();
-  std::size_t ia = 0, ib = 0;
-  double ta = a.count ? a.segments[0].duration : T, tb = b.count ? b.segments[0].duration : T;  // next breakpoints
-  double t = 0.0;
-  while (t < T && (ia < a.count || ib < b.count)) {
-    const double next = std::min(ia < a.count ? ta : T, ib < b.count ? tb : T);
-    const double ja = ia < a.count ? a.segments[ia].jerk : 0.0;
-    const double jb = ib < b.count ? b.segments[ib].jerk : 0.0;
-    const State sa = a.at_time(next), sb = b.at_time(next);
+  BlendCursor ca(a), cb(b);
+  while (!ca.done()) {
+    const double d = std::min(ca.left(), cb.left());
+    const double ja = ca.jerk(), jb = cb.jerk();
+    const State sa = ca.advance(d), sb = cb.advance(d);
     const State mix{lambda * sa.position + (1.0 - lambda) * sb.position,
                     lambda * sa.velocity + (1.0 - lambda) * sb.velocity,
                     lambda * sa.acceleration + (1.0 - lambda) * sb.acceleration};
-    if (next > t && !r.push(next - t, lambda * ja + (1.0 - lambda) * jb, mix)) break;
-    t = next;
-    if (ia < a.count && ta <= t) {
-      if (++ia < a.count) ta += a.segments[ia].duration;
-    }
-    if (ib < b.count && tb <= t) {
-      if (++ib < b.count) tb += b.segments[ib].duration;
-    }
+    if (!r.push(d, lambda * ja + (1.0 - lambda) * jb, mix)) break;
   }
   return r;
 }

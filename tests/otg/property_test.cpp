@@ -979,6 +979,18 @@ TEST(OtgProperty, DofOnItsTargetAtItsVelocityLimitIsNotCruisedOffIt) {
   EXPECT_NEAR(rest.trajectory.duration, r.trajectory.duration - t, 1e-9);
 }
 
+// Step 2's blend of two members of a duration (where no single member ends on the target), found
+// by the soak (seeds 820, 859, 880): states fed back 16 days to 6 months into `edge` motions, at
+// positions of 2e6-4e7 m, with remainders of 9.9 h to 6.1 days. The blend's pieces were the
+// differences of instants from the start, known there only to 7e-12-6e-11 s; a ramp at J that much
+// off left an acceleration 1.7e-13-3e-13 m/s^2 off its stored plateau, and held for the plateau's
+// 1,004-5,739 s that put the end of the integrated segments (what `reflexplan otg` reports) 1.5e-7,
+// 1.7e-6 and 4.3e-6 m off targets at 0.45-8.8 m. Pieces now last the time left in both members'
+// segments.
+TEST(OtgProperty, BlendedMembersOfLongRemaindersIntegrateToTheTarget) {
+  expect_soak_problems_pass({{820, 7592}, {859, 3311}, {880, 48698}});
+}
+
 // A state 1.7 s before the end of a motion that ends on its velocity limit (vf = vmin), on its
 // last arcs: its acceleration runs out 2.5e-11 m/s beyond the limit (found by the soak, seed 14,
 // from a 80 s edge-family motion). That is within the tolerance the limits are held to, so it is not
