@@ -2377,7 +2377,8 @@ class BlendCursor {
   double left_ = 0.0, into_ = 0.0;
 };
 
-Profile blend(const Profile& a, const Profile& b, double lambda) {
+// Out of line and cold: one of Step 2's last resorts, rarely reached.
+[[gnu::noinline, gnu::cold]] Profile blend(const Profile& a, const Profile& b, double lambda) {
   // Jerk λ·j_a(t) + (1-λ)·j_b(t) on the union of both breakpoint sets; the states at the
   // breakpoints are the same convex combination of both members' exact states. A piece lasts the
   // shorter of the times left in both members' segments: as a difference of instants from the
