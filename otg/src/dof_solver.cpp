@@ -766,9 +766,11 @@ State brake(const State& s0, const DofLimits& l, Profile& p, BrakeFor what) {
   // remainder took 33,058 s). The whole tolerance, as validation allows it: with half of it, a state
   // on a reversal to -vmax whose last arcs dip 6.2e-10 m/s past it (of a tolerance of 1e-9) was
   // braked onto the limit and took another reversal, 1.13 s instead of the 78 ms left. The exact
-  // brake (BrakeFor::velocity_exact) is tried when no profile from the unbraked state is valid.
-  const double rounding = 1e-12 * (std::abs(v) + a * a / (2.0 * J));
+  // brake (BrakeFor::velocity_exact) is tried when no profile from the unbraked state is valid;
+  // it has no allowance for rounding either (a state at -vmax whose acceleration runs out 1e-12 m/s
+  // beyond it, within 1e-12 of v, was not braked by it, and no profile was found: seed 925).
   const double slack = what == BrakeFor::velocity ? 1.0 : 0.0;
+  const double rounding = slack * 1e-12 * (std::abs(v) + a * a / (2.0 * J));
   const double beyond_hi = slack * limit_tolerance(l.vmax), beyond_lo = slack * limit_tolerance(l.vmin);
   const bool over = v > l.vmax + beyond_hi || (a > 0 && v_zero > l.vmax + std::max(rounding, beyond_hi));
   const bool under = v < l.vmin - beyond_lo || (a < 0 && v_zero < l.vmin - std::max(rounding, beyond_lo));

@@ -991,6 +991,25 @@ TEST(OtgProperty, BlendedMembersOfLongRemaindersIntegrateToTheTarget) {
   expect_soak_problems_pass({{820, 7592}, {859, 3311}, {880, 48698}});
 }
 
+// A first calculation the soak found without a solution (seed 925 problem 110879, DOF 1): at -vmax
+// with a = -2.1e-7 m/s^2, so that bringing the acceleration to zero passes -vmax by 1e-12 m/s,
+// within the tolerance (not braked) but beyond the families' exact ranges; it must reverse to
+// +vmax and end 1.67e-4 m behind its start. The retry with the exact brake did not brake either,
+// since its test allowed 1e-12 of v for rounding. Braked, it is an ordinary start, and its minimum
+// is that of the same DOF at a = 0 to rounding (the brake's 1.9e-5 s replaces the cruise at -vmax
+// it would have taken first).
+TEST(OtgProperty, StateRunningOutJustBeyondMinusVmaxThenReversingIsSolved) {
+  const Solved r = solve_line(
+      R"({"dofs":1,"current_position":[-1.521861820454145],"current_velocity":[-9.290179861976345],"current_acceleration":[-2.0843767943416747e-07],"target_position":[-1.5220292400400912],"target_velocity":[9.290179861976345],"max_velocity":[9.290179861976345],"max_acceleration":[0.01495052444444576],"max_jerk":[0.021821071626436477]})");
+  ASSERT_TRUE(r.ok);
+  EXPECT_EQ(scenarios::check_trajectory(r.input, r.trajectory), "");
+  otg::Input at_rest_acceleration = r.input;
+  at_rest_acceleration.current_acceleration[0] = 0.0;
+  const otg::Trajectory plain = otg::calculate(at_rest_acceleration);
+  EXPECT_NEAR(r.trajectory.duration, plain.duration, 1e-9 * plain.duration);
+  expect_soak_problems_pass({{925, 110879}});
+}
+
 // A state 1.7 s before the end of a motion that ends on its velocity limit (vf = vmin), on its
 // last arcs: its acceleration runs out 2.5e-11 m/s beyond the limit (found by the soak, seed 14,
 // from a 80 s edge-family motion). That is within the tolerance the limits are held to, so it is not
