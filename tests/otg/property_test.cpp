@@ -1003,9 +1003,9 @@ TEST(OtgProperty, StateRunningOutJustBeyondMinusVmaxThenReversingIsSolved) {
       R"({"dofs":1,"current_position":[-1.521861820454145],"current_velocity":[-9.290179861976345],"current_acceleration":[-2.0843767943416747e-07],"target_position":[-1.5220292400400912],"target_velocity":[9.290179861976345],"max_velocity":[9.290179861976345],"max_acceleration":[0.01495052444444576],"max_jerk":[0.021821071626436477]})");
   ASSERT_TRUE(r.ok);
   EXPECT_EQ(scenarios::check_trajectory(r.input, r.trajectory), "");
-  otg::Input at_rest_acceleration = r.input;
-  at_rest_acceleration.current_acceleration[0] = 0.0;
-  const otg::Trajectory plain = otg::calculate(at_rest_acceleration);
+  otg::Input without_acceleration = r.input;
+  without_acceleration.current_acceleration[0] = 0.0;
+  const otg::Trajectory plain = otg::calculate(without_acceleration);
   EXPECT_NEAR(r.trajectory.duration, plain.duration, 1e-9 * plain.duration);
   expect_soak_problems_pass({{925, 110879}});
 }
