@@ -625,9 +625,22 @@ VelocityChange velocity_change(double v, double a, double vt, const DofLimits& l
   return velocity_change_unsnapped(v, a, vt, l);
 }
 
+// An arc of jerk j for t that is meant to end on the acceleration limit `limit`, where a plateau
+// holds it: that end is kept exactly. The arc's durations and jerk reach the limit only to the
+// rounding of the accelerations it passes (eps of the arc's range), which is many units in the last
+// place of a small limit reached from a large one (0.0015 m/s² from 0.0119 m/s²: 19 units), and a
+// plateau holding that error for 1.3e5 s ended 5.4e-13 m/s off its velocity, which the tail's snap
+// hid; a state fed back from the plateau, on the limit's exact value again after its brake, then
+// reached the target velocity 3.7e-10 s sooner and missed the target by 2.7e-8 m (soak seed 896).
+State arc_to(const State& s, double j, double t, double limit) {
+  State e = integrate(s, j, t);
+  if (t > 0.0) e.acceleration = limit;
+  return e;
+}
+
 State apply(const State& s, const VelocityChange& c) {
-  State r = integrate(s, c.j1, c.t1);
-  if (c.t2 > 0.0) r = integrate(r, 0.0, c.t2);  // most changes have no plateau
+  if (c.t2 > 0.0) return integrate(integrate(arc_to(s, c.j1, c.t1, c.peak), 0.0, c.t2), c.j3, c.t3);
+  State r = integrate(s, c.j1, c.t1);  // most changes have no plateau
   return integrate(r, c.j3, c.t3);
 }
 
@@ -662,7 +675,11 @@ struct ChangeToTarget {
 // Appends a velocity change that is meant to end at (vt, 0): that end state is kept exactly.
 void push(Profile& p, const VelocityChange& c, double vt) {
   const std::size_t before = p.count;
-  p.push(c.t1, c.j1);
+  if (c.t2 > 0.0) {
+    p.push(c.t1, c.j1, arc_to(p.end(), c.j1, c.t1, c.peak));  // the plateau holds the limit exactly
+  } else {
+    p.push(c.t1, c.j1);
+  }
   p.push(c.t2, 0.0);
   p.push(c.t3, c.j3);
   if (p.count > before) p.snap_end({p.end().position, vt, 0.0});
@@ -916,10 +933,10 @@ struct Step1Context {
 // its end position residual, and its segments into `out` when given.
 double arcs_member(const Step1Context& c, double t1, bool hold, double t2, double td, double tu, Profile* out) {
   const double J = c.l.jerk;
-  const State s1 = integrate(c.s, J, t1);
+  const State s1 = hold ? arc_to(c.s, J, t1, c.l.amax) : integrate(c.s, J, t1);
   const State e = integrate(integrate(hold ? integrate(s1, 0.0, t2) : s1, -J, td), J, tu);
   if (out) {
-    out->push(t1, J);
+    out->push(t1, J, s1);
     if (hold) out->push(t2, 0.0);
     out->push(td, -J);
     out->push(tu, J);
@@ -940,7 +957,7 @@ double family_none(const Step1Context& c, double t1, Profile* out) {
 double family_acc0(const Step1Context& c, double t2, Profile* out) {
   const double J = c.l.jerk;
   const double t1 = std::max(0.0, (c.l.amax - c.s.acceleration) / J);
-  const State s2 = integrate(integrate(c.s, J, t1), 0.0, t2);
+  const State s2 = integrate(arc_to(c.s, J, t1, c.l.amax), 0.0, t2);
   double td, tu;
   if (!tail_down_up(s2.velocity, s2.acceleration, c.vf, c.l, td, tu)) return kNaN;
   return arcs_member(c, t1, true, t2, td, tu, out);
@@ -956,10 +973,11 @@ double family_acc1(const Step1Context& c, double t1, Profile* out) {
   const double t6 = non_negative((c.vf - s1.velocity - (a1 * a1 - 2.0 * amin * amin) / (2.0 * J)) / amin,
                                  (std::abs(c.vf) + std::abs(s1.velocity) + (a1 * a1 + amin * amin) / J) / -amin);
   if (std::isnan(t35) || std::isnan(t6)) return kNaN;
-  const State e = integrate(integrate(integrate(s1, -J, t35), 0.0, t6), J, t7);
+  const State s3 = arc_to(s1, -J, t35, amin);
+  const State e = integrate(integrate(s3, 0.0, t6), J, t7);
   if (out) {
     out->push(t1, J);
-    out->push(t35, -J);
+    out->push(t35, -J, s3);
     out->push(t6, 0.0);
     out->push(t7, J);
     snap_tail(*out, c.vf);
@@ -971,17 +989,19 @@ double family_acc1(const Step1Context& c, double t1, Profile* out) {
 double family_acc0_acc1(const Step1Context& c, double t2, Profile* out) {
   const double J = c.l.jerk, amax = c.l.amax, amin = c.l.amin;
   const double t1 = std::max(0.0, (amax - c.s.acceleration) / J);
-  const State s2 = integrate(integrate(c.s, J, t1), 0.0, t2);
+  const State s1 = arc_to(c.s, J, t1, amax);
+  const State s2 = integrate(s1, 0.0, t2);
   const double t35 = (amax - amin) / J;
   const double t7 = -amin / J;
   const double t6 = non_negative((c.vf - s2.velocity - (amax * amax - 2.0 * amin * amin) / (2.0 * J)) / amin,
                                  (std::abs(c.vf) + std::abs(s2.velocity) + (amax * amax + amin * amin) / J) / -amin);
   if (std::isnan(t6)) return kNaN;
-  const State e = integrate(integrate(integrate(s2, -J, t35), 0.0, t6), J, t7);
+  const State s3 = arc_to(s2, -J, t35, amin);
+  const State e = integrate(integrate(s3, 0.0, t6), J, t7);
   if (out) {
-    out->push(t1, J);
+    out->push(t1, J, s1);
     out->push(t2, 0.0);
-    out->push(t35, -J);
+    out->push(t35, -J, s3);
     out->push(t6, 0.0);
     out->push(t7, J);
     snap_tail(*out, c.vf);
@@ -1096,7 +1116,7 @@ PeakChain peak_chain(const Step1Context& c, double near, double residual_lo, Pro
   const double converging = 1e-6 * (1.0 + std::abs(c.pf) + std::abs(c.s.position));
   double vp_best = vp, best = std::abs(e.residual);
   bool stepped = false;  // to vp_best from a converging residual, unevaluated
-  for (int it = 0; it < 24 && std::abs(e.residual) > exact; ++it) {
+  for (int it = 0; it < 64 && std::abs(e.residual) > exact; ++it) {
     (e.residual > 0.0 ? hi : lo) = vp;
     double next = vp - halley_step(e.residual, e.slope, e.curvature);
     // (A change of zero duration at vp, P = 0, gives no slope: bisected.)
@@ -1214,7 +1234,7 @@ double family_none_u_closed(const Step1Context& c, const NoneEndPosition& end, d
 double family_acc0_u(const Step1Context& c, double u, Profile* out) {
   const double J = c.l.jerk;
   const double t1 = std::max(0.0, (c.l.amax - c.s.acceleration) / J);
-  const State s1 = integrate(c.s, J, t1);
+  const State s1 = arc_to(c.s, J, t1, c.l.amax);
   const double a = s1.acceleration;
   if (!(a > 0.0)) return kNaN;
   const double v2 = c.vf + (2.0 * u * u - a * a) / (2.0 * J);
@@ -1273,7 +1293,7 @@ void solve_family(const Step1Context& c, double d, const Prefix& prefix, Family 
             [&](double x, Profile* out) { return family_none_u(c, x, sign, out); }, d, prefix, target, limits, found);
     } else if (family == &family_acc0) {
       const double t1 = std::max(0.0, (c.l.amax - c.s.acceleration) / J);
-      const State s2 = integrate(integrate(c.s, J, t1), 0.0, roots[r]);
+      const State s2 = integrate(arc_to(c.s, J, t1, c.l.amax), 0.0, roots[r]);
       const double u = tail_u(c, s2.velocity, s2.acceleration);
       if (std::isfinite(u))
         polish_tail(

@@ -1010,6 +1010,53 @@ TEST(OtgProperty, StateRunningOutJustBeyondMinusVmaxThenReversingIsSolved) {
   expect_soak_problems_pass({{925, 110879}});
 }
 
+// A plateau at a small acceleration limit reached from the large one (soak seed 896 problem 16739,
+// DOF 1: from amax = 0.0119 to amin = -0.00146 m/s^2, held for 1.3e5 s while the velocity swings
+// from 95.7 to -97 m/s). The arc reaches amin only to the rounding of the accelerations it passes,
+// 19 units in the last place of amin, and the plateau held that error: its velocity ended 5.4e-13
+// m/s off what the last arc needs, which the tail's snap hid. A state fed back from the plateau
+// (on amin again after its brake) reached the target velocity 3.7e-10 s sooner and, at 97 m/s,
+// missed the target by up to 3.4e-8 m. The plateau now holds the limit exactly.
+TEST(OtgProperty, StatesOnALongPlateauAtASmallAccelerationLimitEndOnTheTarget) {
+  const Solved r = solve_line(
+      R"({"dofs":1,"current_position":[-0.7198170207003655],"current_velocity":[-84.86179113926889],"current_acceleration":[0],"target_position":[-0.7253065148888098],"target_velocity":[-96.95970636528348],"max_velocity":[96.95970636528348],"max_acceleration":[0.011871074725977877],"max_jerk":[0.039634073208030085],"min_velocity":[-176.6436114653075],"min_acceleration":[-0.001464735657469448]})");
+  ASSERT_TRUE(r.ok);
+  EXPECT_EQ(scenarios::check_trajectory(r.input, r.trajectory), "");
+  const double T = r.trajectory.duration;
+  // States along the amin plateau, which runs from about 15,211 s to T - 0.04 s.
+  for (int k = 1; k < 40; ++k) {
+    const double t = 15300.0 + (T - 15400.0) * k / 40.0;
+    const Solved rest = recalculated_at(r, t);
+    ASSERT_TRUE(rest.ok);
+    EXPECT_EQ(scenarios::check_trajectory(rest.input, rest.trajectory), "") << "from t = " << t;
+    EXPECT_NEAR(rest.trajectory.duration, T - t, 1e-9 * T) << "from t = " << t;
+  }
+  expect_soak_problems_pass({{896, 16739}});
+}
+
+// Step 1's peak chain next to the square root at its end (soak seed 931 problem 165038, DOF 1:
+// from +vmax to -vmax through a 1,564 s plateau, then a rise of 7.1e-9 m/s to vf). The member's
+// end goes with the square root of the rise, so the Halley steps left the bracket and were
+// bisected, each halving the distance to the chain's end: 24 iterations stopped 3.3e-9 m short,
+// which was taken (within 1e-9 of the target). The exact member is 1.85e-9 s slower; recalculated
+// from its states, the DOF took that one, and in the 4-DOF problem that pushed another DOF, on an
+// isolated minimum at the first remainder, into its blocked interval (2.6e-8 m off its target).
+TEST(OtgProperty, PeakChainNextToItsSquareRootEndConverges) {
+  const Solved r = solve_line(
+      R"({"dofs":1,"current_position":[4.214274947152411],"current_velocity":[1.7598585133947402],"current_acceleration":[0],"target_position":[4.211550626097402],"target_velocity":[-1.7598585133947402],"max_velocity":[1.7598585133947402],"max_acceleration":[0.016990141364797026],"max_jerk":[0.011928876857187907],"min_velocity":[-2.8817845039717085],"min_acceleration":[-0.0022494550088062474]})");
+  ASSERT_TRUE(r.ok);
+  EXPECT_EQ(scenarios::check_trajectory(r.input, r.trajectory), "");
+  const double pf = r.input.target_position[0], T = r.trajectory.duration;
+  EXPECT_NEAR(r.trajectory.profiles[0].end().position, pf, 1e-12 * std::abs(pf));
+  for (int k = 1; k < 40; ++k) {
+    const double t = T * k / 40.0;
+    const Solved rest = recalculated_at(r, t);
+    ASSERT_TRUE(rest.ok);
+    EXPECT_NEAR(rest.trajectory.duration, T - t, 1e-10) << "from t = " << t;
+  }
+  expect_soak_problems_pass({{931, 165038}});
+}
+
 // A state 1.7 s before the end of a motion that ends on its velocity limit (vf = vmin), on its
 // last arcs: its acceleration runs out 2.5e-11 m/s beyond the limit (found by the soak, seed 14,
 // from a 80 s edge-family motion). That is within the tolerance the limits are held to, so it is not
