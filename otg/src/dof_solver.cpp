@@ -626,12 +626,14 @@ VelocityChange velocity_change(double v, double a, double vt, const DofLimits& l
 }
 
 // An arc of jerk j for t that is meant to end on the acceleration limit `limit`, where a plateau
-// holds it: that end is kept exactly. The arc's durations and jerk reach the limit only to the
-// rounding of the accelerations it passes (eps of the arc's range), which is many units in the last
-// place of a small limit reached from a large one (0.0015 m/s² from 0.0119 m/s²: 19 units), and a
-// plateau holding that error for 1.3e5 s ended 5.4e-13 m/s off its velocity, which the tail's snap
-// hid; a state fed back from the plateau, on the limit's exact value again after its brake, then
-// reached the target velocity 3.7e-10 s sooner and missed the target by 2.7e-8 m (soak seed 896).
+// holds it (the families' and the velocity changes' plateaus, the brakes'): that end is kept
+// exactly. The arc reaches the limit only to the rounding of the accelerations it passes (eps of
+// the arc's range and of its start), many units in the last place of a small limit reached from a
+// large one (0.0015 m/s² from 0.0119 m/s²: 19 units), and a plateau holding that error turns it into
+// a velocity error (5.4e-13 m/s over 1.3e5 s; 6.5e-12 m/s over 5,400 s after a brake from
+// 13.8 m/s²), which the tail's snap hides. A state fed back from the plateau, on the limit itself,
+// then reaches the target velocity sooner or later and misses the target (by 2.7e-8 m at 97 m/s:
+// soak seed 896; by 2e-8 m after the brake).
 State arc_to(const State& s, double j, double t, double limit) {
   State e = integrate(s, j, t);
   if (t > 0.0) e.acceleration = limit;
@@ -731,7 +733,7 @@ State brake(const State& s0, const DofLimits& l, Profile& p, BrakeFor what) {
     const double t_to_amin = (am - m.amin) / J;
     const double t1 = std::min(t_to_vmax, t_to_vmin);
     if (t_to_amin < t1) {
-      // Ends exactly on amin (see acceleration_brake).
+      // Ends exactly on amin (as arc_to; also from a start on it, t_to_amin = 0).
       State q = integrate(s, -d * J, std::max(t_to_amin, 0.0));
       q.acceleration = d * m.amin;
       const double vq = d * q.velocity;
@@ -752,13 +754,9 @@ State brake(const State& s0, const DofLimits& l, Profile& p, BrakeFor what) {
     const State sm = mirrored(s0, d);
     const double vz = sm.velocity + sm.acceleration * sm.acceleration / (2.0 * J);
     if (velocity_limits && vz > m.vmax) return velocity_brake(s0, d);
-    // The arc ends exactly on amax: its integrated acceleration carries the rounding of the start's
-    // (1.2e-15 from 13.8 m/s²), which a plateau after it turns into a velocity error (6.5e-12 m/s
-    // over 5,400 s), and a recalculation from a state on that plateau, holding the limit itself,
-    // then missed the target by 2e-8 m.
+    // The arc ends exactly on amax (arc_to; a > amax, so t1 > 0).
     const double t1 = (sm.acceleration - m.amax) / J;
-    State q = integrate(s0, -d * J, t1);
-    q.acceleration = d * m.amax;
+    const State q = arc_to(s0, -d * J, t1, d * m.amax);
     p.push(t1, -d * J, q);
     const double vq = d * q.velocity;
     if (velocity_limits && vq < m.vmin) {
