@@ -81,6 +81,18 @@ Solved recalculated_at(const Solved& r, double t) {
   return rest;
 }
 
+// Recalculates `r` from 39 states evenly spread over (t0, t1) s: each trajectory is valid and lasts
+// what the first one has left, to `tolerance` (s).
+void expect_reproduced_from_states(const Solved& r, double t0, double t1, double tolerance) {
+  for (int k = 1; k < 40; ++k) {
+    const double t = t0 + (t1 - t0) * k / 40.0;
+    const Solved rest = recalculated_at(r, t);
+    ASSERT_TRUE(rest.ok);
+    EXPECT_EQ(scenarios::check_trajectory(rest.input, rest.trajectory), "") << "from t = " << t;
+    EXPECT_NEAR(rest.trajectory.duration, r.trajectory.duration - t, tolerance) << "from t = " << t;
+  }
+}
+
 TEST(OtgProperty, RuckigFamilyAllOptions) {
   run_problems(
       "ruckig/all", 1, problem_count(30000),
@@ -1024,13 +1036,7 @@ TEST(OtgProperty, StatesOnALongPlateauAtASmallAccelerationLimitEndOnTheTarget) {
   EXPECT_EQ(scenarios::check_trajectory(r.input, r.trajectory), "");
   const double T = r.trajectory.duration;
   // States along the amin plateau, which runs from about 15,211 s to T - 0.04 s.
-  for (int k = 1; k < 40; ++k) {
-    const double t = 15300.0 + (T - 15400.0) * k / 40.0;
-    const Solved rest = recalculated_at(r, t);
-    ASSERT_TRUE(rest.ok);
-    EXPECT_EQ(scenarios::check_trajectory(rest.input, rest.trajectory), "") << "from t = " << t;
-    EXPECT_NEAR(rest.trajectory.duration, T - t, 1e-9 * T) << "from t = " << t;
-  }
+  expect_reproduced_from_states(r, 15300.0, T - 100.0, 1e-9 * T);
   expect_soak_problems_pass({{896, 16739}});
 }
 
@@ -1048,12 +1054,7 @@ TEST(OtgProperty, PeakChainNextToItsSquareRootEndConverges) {
   EXPECT_EQ(scenarios::check_trajectory(r.input, r.trajectory), "");
   const double pf = r.input.target_position[0], T = r.trajectory.duration;
   EXPECT_NEAR(r.trajectory.profiles[0].end().position, pf, 1e-12 * std::abs(pf));
-  for (int k = 1; k < 40; ++k) {
-    const double t = T * k / 40.0;
-    const Solved rest = recalculated_at(r, t);
-    ASSERT_TRUE(rest.ok);
-    EXPECT_NEAR(rest.trajectory.duration, T - t, 1e-10) << "from t = " << t;
-  }
+  expect_reproduced_from_states(r, 0.0, T, 1e-10);
   expect_soak_problems_pass({{931, 165038}});
 }
 
