@@ -1114,6 +1114,9 @@ PeakChain peak_chain(const Step1Context& c, double near, double residual_lo, Pro
   const double converging = 1e-6 * (1.0 + std::abs(c.pf) + std::abs(c.s.position));
   double vp_best = vp, best = std::abs(e.residual);
   bool stepped = false;  // to vp_best from a converging residual, unevaluated
+  // Up to 64 iterations: next to lo, where E goes with the square root of vp - lo, the Halley steps
+  // leave the bracket and are bisected, each halving the distance to lo (24 stopped a member 3.3e-9 m
+  // short, 1.85e-9 s faster than the exact one, which its own states then took: soak seed 931).
   for (int it = 0; it < 64 && std::abs(e.residual) > exact; ++it) {
     (e.residual > 0.0 ? hi : lo) = vp;
     double next = vp - halley_step(e.residual, e.slope, e.curvature);
