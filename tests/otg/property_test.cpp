@@ -1036,7 +1036,7 @@ TEST(OtgProperty, StatesOnALongPlateauAtASmallAccelerationLimitEndOnTheTarget) {
   EXPECT_EQ(scenarios::check_trajectory(r.input, r.trajectory), "");
   const double T = r.trajectory.duration;
   // States along the amin plateau, which runs from about 15,211 s to T - 0.04 s.
-  expect_reproduced_from_states(r, 15300.0, T - 100.0, 1e-9 * T);
+  expect_reproduced_from_states(r, 15300.0, T - 100.0, 1e-9);
   expect_soak_problems_pass({{896, 16739}});
 }
 
