@@ -927,6 +927,15 @@ struct Step1Context {
   DofLimits l;    // mirrored limits
 };
 
+// The first arc of ACC0 and ACC0_ACC1: +J from the start up to amax, ending on it (arc_to; none
+// from a start at or above it).
+struct RiseToAmax {
+  double t1;
+  State end;
+  explicit RiseToAmax(const Step1Context& c)
+      : t1(std::max(0.0, (c.l.amax - c.s.acceleration) / c.l.jerk)), end(arc_to(c.s, c.l.jerk, t1, c.l.amax)) {}
+};
+
 // The member +J t1, [hold t2,] -J td, +J tu (NONE without the hold; ACC0 with it, t1 up to amax):
 // its end position residual, and its segments into `out` when given.
 double arcs_member(const Step1Context& c, double t1, bool hold, double t2, double td, double tu, Profile* out) {
@@ -953,12 +962,11 @@ double family_none(const Step1Context& c, double t1, Profile* out) {
 
 // Family ACC0: +J up to amax, plateau t2, -J, +J.
 double family_acc0(const Step1Context& c, double t2, Profile* out) {
-  const double J = c.l.jerk;
-  const double t1 = std::max(0.0, (c.l.amax - c.s.acceleration) / J);
-  const State s2 = integrate(arc_to(c.s, J, t1, c.l.amax), 0.0, t2);
+  const RiseToAmax rise(c);
+  const State s2 = integrate(rise.end, 0.0, t2);
   double td, tu;
   if (!tail_down_up(s2.velocity, s2.acceleration, c.vf, c.l, td, tu)) return kNaN;
-  return arcs_member(c, t1, true, t2, td, tu, out);
+  return arcs_member(c, rise.t1, true, t2, td, tu, out);
 }
 
 // Family ACC1: +J t1, -J down to amin, plateau t6, +J to zero.
@@ -986,9 +994,8 @@ double family_acc1(const Step1Context& c, double t1, Profile* out) {
 // Family ACC0_ACC1: +J to amax, plateau t2, -J to amin, plateau t6, +J to zero.
 double family_acc0_acc1(const Step1Context& c, double t2, Profile* out) {
   const double J = c.l.jerk, amax = c.l.amax, amin = c.l.amin;
-  const double t1 = std::max(0.0, (amax - c.s.acceleration) / J);
-  const State s1 = arc_to(c.s, J, t1, amax);
-  const State s2 = integrate(s1, 0.0, t2);
+  const RiseToAmax rise(c);
+  const State s2 = integrate(rise.end, 0.0, t2);
   const double t35 = (amax - amin) / J;
   const double t7 = -amin / J;
   const double t6 = non_negative((c.vf - s2.velocity - (amax * amax - 2.0 * amin * amin) / (2.0 * J)) / amin,
@@ -997,7 +1004,7 @@ double family_acc0_acc1(const Step1Context& c, double t2, Profile* out) {
   const State s3 = arc_to(s2, -J, t35, amin);
   const State e = integrate(integrate(s3, 0.0, t6), J, t7);
   if (out) {
-    out->push(t1, J, s1);
+    out->push(rise.t1, J, rise.end);
     out->push(t2, 0.0);
     out->push(t35, -J, s3);
     out->push(t6, 0.0);
@@ -1234,14 +1241,13 @@ double family_none_u_closed(const Step1Context& c, const NoneEndPosition& end, d
 // ends at v2 = vf + (2u² - a²)/(2J), then -J to u and +J to zero.
 double family_acc0_u(const Step1Context& c, double u, Profile* out) {
   const double J = c.l.jerk;
-  const double t1 = std::max(0.0, (c.l.amax - c.s.acceleration) / J);
-  const State s1 = arc_to(c.s, J, t1, c.l.amax);
-  const double a = s1.acceleration;
+  const RiseToAmax rise(c);
+  const double a = rise.end.acceleration;
   if (!(a > 0.0)) return kNaN;
   const double v2 = c.vf + (2.0 * u * u - a * a) / (2.0 * J);
-  const double t2 = (v2 - s1.velocity) / a, td = (a - u) / J, tu = -u / J;
+  const double t2 = (v2 - rise.end.velocity) / a, td = (a - u) / J, tu = -u / J;
   if (!(t2 >= 0.0 && td >= 0.0 && tu >= 0.0)) return kNaN;
-  return arcs_member(c, t1, true, t2, td, tu, out);
+  return arcs_member(c, rise.t1, true, t2, td, tu, out);
 }
 
 // Secant iterations on g(u) from the tail's u of a member found in the family's own parameter;
@@ -1293,8 +1299,7 @@ void solve_family(const Step1Context& c, double d, const Prefix& prefix, Family 
             c, u, [&](double x) { return family_none_u(c, x, sign, nullptr); },
             [&](double x, Profile* out) { return family_none_u(c, x, sign, out); }, d, prefix, target, limits, found);
     } else if (family == &family_acc0) {
-      const double t1 = std::max(0.0, (c.l.amax - c.s.acceleration) / J);
-      const State s2 = integrate(arc_to(c.s, J, t1, c.l.amax), 0.0, roots[r]);
+      const State s2 = integrate(RiseToAmax(c).end, 0.0, roots[r]);
       const double u = tail_u(c, s2.velocity, s2.acceleration);
       if (std::isfinite(u))
         polish_tail(
@@ -1920,9 +1925,8 @@ void step1_candidates(const Prefix& prefix, const State& s, double pf, double vf
   for (double d : {+1.0, -1.0}) {
     const Step1Context c{mirrored(s, d), d * pf, d * vf, mirrored(l, d)};
     const double J = c.l.jerk;
-    const double t1_max = std::max(0.0, (c.l.amax - c.s.acceleration) / J);
     // Upper bound of the amax plateau: beyond it the velocity peak would exceed vmax.
-    const State at_amax = integrate(c.s, J, t1_max);
+    const State at_amax = RiseToAmax(c).end;
     const double t2_max = std::max(0.0, (c.l.vmax - c.l.amax * c.l.amax / (2.0 * J) - at_amax.velocity) / c.l.amax);
     const double vf_m = c.vf, amax = c.l.amax, amin = c.l.amin;
     solve_family(c, d, prefix, family_none, none_domain(c), target, l, found);
