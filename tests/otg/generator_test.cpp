@@ -11,6 +11,7 @@
 #include "reflexplan/otg/calculator.hpp"
 #include "reflexplan/otg/generator.hpp"
 #include "reflexplan/scenarios/otg_check.hpp"
+#include "reflexplan/scenarios/otg_json.hpp"
 #include "test_support.hpp"
 
 namespace {
@@ -114,7 +115,63 @@ TEST(OtgGenerator, FeedbackReproducesTrajectoryWithoutDrift) {
 }
 
 // Memorylessness in the generator's use: recalculating from the fed-back state every cycle
-// reproduces the first trajectory to 1e-9 and the finish instant does not drift.
+// reproduces the first trajectory to 1e-9 and the finish instant does not drift. "" or the failure.
+std::string recalculated_every_cycle(const otg::Input& original) {
+  otg::Input in = original;
+  otg::Trajectory first(in.dofs()), fresh(in.dofs());
+  std::string reason;
+  if (otg::is_error(otg::calculate(in, first, &reason))) return scenarios::failure_line(in, reason);
+  if (!std::isfinite(first.duration)) return scenarios::failure_line(in, "duration not finite");
+  const double dt = cycle_for(first.duration, 200);
+  std::vector<double> p(in.dofs()), v(in.dofs()), a(in.dofs());
+  // Up to the last cycle before the end: at the end itself the state is the target up to
+  // rounding, and a target velocity makes "just past it" a different problem (come back).
+  const double end = first.duration - 1e-9 * std::max(1.0, first.duration);
+  // The conditioning floor of the finish instant (otg_check.hpp); 1e-9 applies on top.
+  const double t_floor = scenarios::recalculation_time_floor(in, first);
+  for (long long k = 1; (k - 1) * dt < end; ++k) {
+    if (otg::is_error(otg::calculate(in, fresh, &reason))) {
+      return scenarios::failure_line(original, fmt("cycle %.0f: ", k) + reason);
+    }
+    const double elapsed = (k - 1) * dt;
+    if (std::abs(fresh.duration + elapsed - first.duration) > 1e-9 * std::max(1.0, first.duration) + t_floor) {
+      return scenarios::failure_line(original, fmt("cycle %.0f: remaining duration %.17g + elapsed %.17g != %.17g", k,
+                                                   fresh.duration, elapsed, first.duration));
+    }
+    // Every recalculated trajectory is valid; a DOF that is time-optimal (it sets the duration)
+    // follows the first trajectory exactly (its remainder is the unique optimum from there). A
+    // faster DOF, slowed down to the synchronized duration, may take another valid path: Step 2
+    // picks one of many profiles of that duration and does not promise the same one.
+    if (k % 20 == 1) {
+      if (std::string e = scenarios::check_trajectory(in, fresh); !e.empty()) {
+        return scenarios::failure_line(original, fmt("cycle %.0f: ", k) + e);
+      }
+    }
+    fresh.at_time(dt, in.current_position, in.current_velocity, in.current_acceleration);
+    first.at_time(k * dt, p, v, a);
+    for (std::size_t d = 0; d < in.dofs(); ++d) {
+      if (!in.enabled[d] || !close(first.min_durations[d], first.duration, 1e-9)) continue;
+      // What the floor δt of the finish instant moves: p by V·δt, v by A·δt, a by J·δt. Plus
+      // the representation of the instant itself: k·dt is known to eps·t, and each cycle's
+      // remaining duration adds its own rounding, a random walk of about sqrt(200)·eps·t
+      // over the cycles (for motions of years more than the floor: 1e-6 s at 1e8 s).
+      const double delta = t_floor + 64 * std::numeric_limits<double>::epsilon() * (k * dt);
+      const double V = std::max(in.max_velocity[d], -in.min_velocity_of(d));
+      const double A = std::max(in.max_acceleration[d], -in.min_acceleration_of(d));
+      const double J = in.max_jerk[d];
+      if (std::abs(in.current_position[d] - p[d]) > 1e-9 * std::max(1.0, std::abs(p[d])) + V * delta ||
+          std::abs(in.current_velocity[d] - v[d]) > 1e-9 * std::max(1.0, std::abs(v[d])) + A * delta ||
+          std::abs(in.current_acceleration[d] - a[d]) > 1e-9 * std::max(1.0, std::abs(a[d])) + J * delta) {
+        return scenarios::failure_line(
+            original, "DOF " + std::to_string(d) +
+                          fmt(": at cycle %.0f the recalculated state (p=%.17g) leaves the first trajectory (p=%.17g)",
+                              k, in.current_position[d], p[d]));
+      }
+    }
+  }
+  return {};
+}
+
 TEST(OtgGenerator, RecalculationEveryCycleDoesNotDrift) {
   run_problems(
       "recalculate-every-cycle", 12, problem_count(400),
@@ -122,64 +179,34 @@ TEST(OtgGenerator, RecalculationEveryCycleDoesNotDrift) {
         scenarios::RandomOptions options = scenarios::RandomOptions::all();
         options.p_minimum_duration = 0;  // a minimum duration is relative to each calculation
         options.p_none = 0;              // unsynchronized DOFs that finish early leave their targets
-        otg::Input in = scenarios::random_problem(family_of(i), r, options);
-        const otg::Input original = in;
-        otg::Trajectory first(in.dofs()), fresh(in.dofs());
-        std::string reason;
-        if (otg::is_error(otg::calculate(in, first, &reason))) return scenarios::failure_line(in, reason);
-        if (!std::isfinite(first.duration)) return scenarios::failure_line(in, "duration not finite");
-        const double dt = cycle_for(first.duration, 200);
-        std::vector<double> p(in.dofs()), v(in.dofs()), a(in.dofs());
-        // Up to the last cycle before the end: at the end itself the state is the target up to
-        // rounding, and a target velocity makes "just past it" a different problem (come back).
-        const double end = first.duration - 1e-9 * std::max(1.0, first.duration);
-        // The conditioning floor of the finish instant (otg_check.hpp); 1e-9 applies on top.
-        const double t_floor = scenarios::recalculation_time_floor(in, first);
-        for (long long k = 1; (k - 1) * dt < end; ++k) {
-          if (otg::is_error(otg::calculate(in, fresh, &reason))) {
-            return scenarios::failure_line(original, fmt("cycle %.0f: ", k) + reason);
-          }
-          const double elapsed = (k - 1) * dt;
-          if (std::abs(fresh.duration + elapsed - first.duration) > 1e-9 * std::max(1.0, first.duration) + t_floor) {
-            return scenarios::failure_line(
-                original, fmt("cycle %.0f: remaining duration %.17g + elapsed %.17g != %.17g", k, fresh.duration,
-                              elapsed, first.duration));
-          }
-          // Every recalculated trajectory is valid; a DOF that is time-optimal (it sets the duration)
-          // follows the first trajectory exactly (its remainder is the unique optimum from there). A
-          // faster DOF, slowed down to the synchronized duration, may take another valid path: Step 2
-          // picks one of many profiles of that duration and does not promise the same one.
-          if (k % 20 == 1) {
-            if (std::string e = scenarios::check_trajectory(in, fresh); !e.empty()) {
-              return scenarios::failure_line(original, fmt("cycle %.0f: ", k) + e);
-            }
-          }
-          fresh.at_time(dt, in.current_position, in.current_velocity, in.current_acceleration);
-          first.at_time(k * dt, p, v, a);
-          for (std::size_t d = 0; d < in.dofs(); ++d) {
-            if (!in.enabled[d] || !close(first.min_durations[d], first.duration, 1e-9)) continue;
-            // What the floor δt of the finish instant moves: p by V·δt, v by A·δt, a by J·δt. Plus
-            // the representation of the instant itself: k·dt is known to eps·t, and each cycle's
-            // remaining duration adds its own rounding, a random walk of about sqrt(200)·eps·t
-            // over the cycles (for motions of years more than the floor: 1e-6 s at 1e8 s).
-            const double delta = t_floor + 64 * std::numeric_limits<double>::epsilon() * (k * dt);
-            const double V = std::max(in.max_velocity[d], -in.min_velocity_of(d));
-            const double A = std::max(in.max_acceleration[d], -in.min_acceleration_of(d));
-            const double J = in.max_jerk[d];
-            if (std::abs(in.current_position[d] - p[d]) > 1e-9 * std::max(1.0, std::abs(p[d])) + V * delta ||
-                std::abs(in.current_velocity[d] - v[d]) > 1e-9 * std::max(1.0, std::abs(v[d])) + A * delta ||
-                std::abs(in.current_acceleration[d] - a[d]) > 1e-9 * std::max(1.0, std::abs(a[d])) + J * delta) {
-              return scenarios::failure_line(
-                  original,
-                  "DOF " + std::to_string(d) +
-                      fmt(": at cycle %.0f the recalculated state (p=%.17g) leaves the first trajectory (p=%.17g)", k,
-                          in.current_position[d], p[d]));
-            }
-          }
-        }
-        return {};
+        return recalculated_every_cycle(scenarios::random_problem(family_of(i), r, options));
       },
       0.0);
+}
+
+// DOF 0 swings from +vmax (93.3 m/s) out to 5,300 m and back to -vmax at its target over 207 s; the
+// other DOFs set the duration until near the end (found by the test above at scale 100, seed 101
+// problem 19307). From cycle 130's state, Step 2 slowed DOF 0 down with a member at the UDUD
+// family's boundary (its last arc clamped to zero length) that ended 1.3e-9 m off the target:
+// within the accuracy, so it was taken, though the mirrored family holds the exact member. The
+// states fed back carried that miss, a later remainder 2.3e-9 m of it, and at cycle 199 the last
+// arc, beyond what a remainder may miss, gave way to a loop: 346 s instead of 2.1 s.
+TEST(OtgGenerator, SlowedDownDofRecalculatedEveryCycleStaysOnItsTarget) {
+  const scenarios::OtgParse problem = scenarios::parse_otg_input(
+      R"({"dofs":4,"synchronization":"time","current_position":[1.0403528405374374,-3.4390982323615131,3.5618342164077368,1.6320511385022749],"current_velocity":[93.298171178234369,0,4.0640952082059716,0],"current_acceleration":[0,0,0,-0.78086184057013419],"target_position":[1.9423025164864893,9.9594210490148978,-2.9752841565101487,1.642970020540014],"target_velocity":[-93.298171178234369,-0.067438853924036632,-2.8635452733041196,-0.11023870380787554],"max_velocity":[93.298171178234369,0.067438853924036632,4.0640952082059716,0.18758496139372013],"max_acceleration":[1.4349679963910513,40.020839657634596,63.659593959585173,13.572820336035393],"max_jerk":[0.03421839521963696,0.012626476102229018,0.032467201560780763,0.20575462713292406]})");
+  ASSERT_TRUE(problem.ok) << problem.error;
+  EXPECT_EQ(recalculated_every_cycle(problem.input), "");
+
+  const scenarios::OtgParse at_cycle_130 = scenarios::parse_otg_input(
+      R"({"dofs":4,"synchronization":"time","current_position":[5312.3743643246671,5.4319518078563531,32.411786806675593,-1.0007208747759173],"current_velocity":[-40.310859916899695,0.067438853924036632,-0.14214135926849433,0.037585804981130982],"current_acceleration":[-1.3928163141859022,0,0,0],"target_position":[1.9423025164864893,9.9594210490148978,-2.9752841565101487,1.642970020540014],"target_velocity":[-93.298171178234369,-0.067438853924036632,-2.8635452733041196,-0.11023870380787554],"max_velocity":[93.298171178234369,0.067438853924036632,4.0640952082059716,0.18758496139372013],"max_acceleration":[1.4349679963910513,40.020839657634596,63.659593959585173,13.572820336035393],"max_jerk":[0.03421839521963696,0.012626476102229018,0.032467201560780763,0.20575462713292406]})");
+  ASSERT_TRUE(at_cycle_130.ok) << at_cycle_130.error;
+  otg::Trajectory t(4);
+  std::string reason;
+  ASSERT_FALSE(otg::is_error(otg::calculate(at_cycle_130.input, t, &reason))) << reason;
+  EXPECT_EQ(scenarios::check_trajectory(at_cycle_130.input, t), "");
+  ASSERT_LT(t.min_durations[0], t.duration - 1.0);  // DOF 0 is slowed down (Step 2)
+  // To the rounding of the positions it passes (ulp(5312 m) = 9.1e-13 m), not merely within 1e-8.
+  EXPECT_NEAR(t.profiles[0].end().position, at_cycle_130.input.target_position[0], 1e-11);
 }
 
 // Runs the generator from `in`; at cycle `switch_cycle` replaces the target (and/or limits) by
