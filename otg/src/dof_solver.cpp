@@ -437,19 +437,6 @@ bool ends_on(double miss, double position, double magnitude, double span) {
            miss > target_accuracy(position, magnitude, span));
 }
 
-// Whether `p` ends on `position` to the rounding of the positions it passes and of its path (16
-// units in their last place): tighter than ends_on, whose 1e-11 of the span admits a member that a
-// root at a family's boundary leaves 1e-9 m off.
-bool ends_on_to_rounding(const Profile& p, double position) {
-  double magnitude = std::max(std::abs(p.start.position), std::abs(position)), path = 0.0;
-  for (std::size_t k = 0; k < p.count; ++k) {
-    const State& from = k ? p.ends[k - 1] : p.start;
-    magnitude = std::max(magnitude, std::abs(p.ends[k].position));
-    path += std::abs(p.ends[k].position - from.position);
-  }
-  return std::abs(p.end().position - position) <= 16.0 * kEps * (magnitude + path);
-}
-
 // True when `p` (already in original coordinates) stays within the limits from its first segment on
 // and ends at the target. Segment durations must be finite and non-negative.
 // With `on_target` given, the end position is not a condition of the result but reported there.
@@ -2259,7 +2246,14 @@ double family_udud(const Step2Context& c, double x, bool late, Profile* out) {
         r2 = q != 0.0 ? C / q : kNaN;
       }
     }
-    const double tol = 1e-12 * std::max(1.0, yw);
+    // A root may lie beyond [0, yw] by its own rounding, and is then clamped onto the family's
+    // boundary (y or w of zero length); by no more. Clamped from 1e-12 of yw, the member's end
+    // velocity was off by 3e-11 m/s, which the tail's snap hid, and its position 1.3e-9 m, within
+    // the accuracy: a DOF slowed down to it carried that miss into its states, and recalculated
+    // every cycle, was left with a last arc 2.3e-9 m off that no rule admits, and took a loop of
+    // 346 s for the 2.1 s left (OtgGenerator seed 101 problem 19307). Clamped from its rounding,
+    // that member ends 3e-12 m off.
+    const double tol = 16.0 * kEps * std::max(1.0, yw);
     auto in = [&](double r) { return std::isfinite(r) && r >= -tol && r <= yw + tol; };
     const bool i1 = in(r1), i2 = in(r2);
     if (i1 && i2) {
@@ -2622,15 +2616,6 @@ bool fixed_time_position(const State& start, double pf, double vf, const DofLimi
     append_mirrored(profile, main, 1.0);
   };
   Deferred<Profile> mirrored_back;  // a member built in mirrored coordinates, in original ones
-  // A member on the target only within the accuracy, not to rounding, is kept while the search
-  // goes on: the closest such is taken only if no member ends on the target to rounding. Taken at
-  // once, it was a root at a family's boundary (UDUD with its last arc clamped to zero) 1.3e-9 m
-  // off, while the mirrored family held the exact member; states fed back from it carry the miss
-  // into their own remainders: recalculated every cycle, a DOF was left with a last arc 2.3e-9 m
-  // off that no rule admits, and took a loop of 346 s for the 2.1 s left (OtgGenerator seed 101
-  // problem 19307).
-  Deferred<Profile> near;
-  double near_miss = 0.0;
   auto consider = [&](const Profile& member_mirrored, double d) -> bool {
     if (d < 0.0) {
       mirrored_back.get().reset(s);
@@ -2640,13 +2625,8 @@ bool fixed_time_position(const State& start, double pf, double vf, const DofLimi
     bool hit = false;
     if (!valid_profile(main, target, l, &hit)) return false;
     if (hit) {
-      if (ends_on_to_rounding(main, pf)) {
-        finish(main);
-        return true;
-      }
-      const double miss = std::abs(main.end().position - pf);
-      if (!near || miss < near_miss) near.set(main), near_miss = miss;
-      return false;
+      finish(main);
+      return true;
     }
     const double pe = main.end().position;
     if (pe < pf && (!below || pe > below->end_position)) below.set(Member{main, pe});
@@ -2744,10 +2724,6 @@ bool fixed_time_position(const State& start, double pf, double vf, const DofLimi
         if (consider(m, d)) return true;
       }
     }
-  }
-  if (near) {
-    finish(*near);
-    return true;
   }
   // No single member hit the target: sample members for a bracketing pair and blend.
   for (double d : {+1.0, -1.0}) {

@@ -187,10 +187,11 @@ TEST(OtgGenerator, RecalculationEveryCycleDoesNotDrift) {
 // DOF 0 swings from +vmax (93.3 m/s) out to 5,300 m and back to -vmax at its target over 207 s; the
 // other DOFs set the duration until near the end (found by the test above at scale 100, seed 101
 // problem 19307). From cycle 130's state, Step 2 slowed DOF 0 down with a member at the UDUD
-// family's boundary (its last arc clamped to zero length) that ended 1.3e-9 m off the target:
-// within the accuracy, so it was taken, though the mirrored family holds the exact member. The
-// states fed back carried that miss, a later remainder 2.3e-9 m of it, and at cycle 199 the last
-// arc, beyond what a remainder may miss, gave way to a loop: 346 s instead of 2.1 s.
+// family's boundary: its last arc's root, 1e-12 of the arcs' time beyond zero length, clamped to
+// it, ended 1.3e-9 m off the target (within the accuracy) with its velocity's error hidden by the
+// tail's snap. The states fed back carried that miss, a later remainder 2.3e-9 m of it, and at
+// cycle 199 the last arc, beyond what a remainder may miss, gave way to a loop: 346 s instead of
+// 2.1 s. A root is now clamped from its rounding only.
 TEST(OtgGenerator, SlowedDownDofRecalculatedEveryCycleStaysOnItsTarget) {
   const scenarios::OtgParse problem = scenarios::parse_otg_input(
       R"({"dofs":4,"synchronization":"time","current_position":[1.0403528405374374,-3.4390982323615131,3.5618342164077368,1.6320511385022749],"current_velocity":[93.298171178234369,0,4.0640952082059716,0],"current_acceleration":[0,0,0,-0.78086184057013419],"target_position":[1.9423025164864893,9.9594210490148978,-2.9752841565101487,1.642970020540014],"target_velocity":[-93.298171178234369,-0.067438853924036632,-2.8635452733041196,-0.11023870380787554],"max_velocity":[93.298171178234369,0.067438853924036632,4.0640952082059716,0.18758496139372013],"max_acceleration":[1.4349679963910513,40.020839657634596,63.659593959585173,13.572820336035393],"max_jerk":[0.03421839521963696,0.012626476102229018,0.032467201560780763,0.20575462713292406]})");
