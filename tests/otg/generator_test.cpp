@@ -174,7 +174,7 @@ std::string recalculated_every_cycle(const otg::Input& original) {
 
 TEST(OtgGenerator, RecalculationEveryCycleDoesNotDrift) {
   run_problems(
-      "recalculate-every-cycle", 12, problem_count(400),
+      "recalculate-every-cycle", 12, problem_count(3000),
       [](std::uint64_t i, scenarios::Random& r) -> std::string {
         scenarios::RandomOptions options = scenarios::RandomOptions::all();
         options.p_minimum_duration = 0;  // a minimum duration is relative to each calculation
