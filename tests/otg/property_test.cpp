@@ -923,6 +923,47 @@ TEST(OtgProperty, TinyMotionsFromRestAtTheTargetAreReproduced) {
       0.003);
 }
 
+// A DOF that must gain 1.09 m/s at amax = 0.179 m/s², so that every member holds amax for most of
+// its duration (found by the soak, seed 1139 problem 181608, a `ruckig` problem: calculate failed
+// with error_synchronization at DOF 4's 7.09 s). Between the members holding amax last (UDUD_PEAK,
+// which end short of the target) and the cruise family's, Step 2 had no family: only blends, and at
+// 7.04 s and 7.09 s not even those. Its members there hold both peaks (UDUD_HELD_PEAKS). Every
+// duration from the DOF's minimum to its blocked interval's begin is now reached by its own member.
+TEST(OtgProperty, DofHoldingItsAccelerationLimitForMostOfTheDurationIsSlowedDown) {
+  const Solved r = solve_line(
+      R"({"dofs":7,"synchronization":"phase","current_position":[3.2075331673558849,-1.0256036310118679,-0.98245905830805846,-6.3565504812617544,2.3608624606029291,-1.3015869130371553,-4.0865981881195328],"current_velocity":[0.20050590516073075,0.47930397567335326,1.5468615762313704,-0.21211431879462153,0.52199452299738447,0.28206974977571275,0.13492540233520167],"current_acceleration":[0.2281105253386112,-1.7624931741159973,0,-4.268210329940012,0.093745367753304873,-0.17353525216786755,0.15654822672323723],"target_position":[-2.9306166417103343,8.6670444849070929,-3.0685674013423254,3.8045852167687872,-2.6565047281400305,4.2500454323430858,0.44034800080935199],"target_velocity":[0.39441831703139019,-0.4841489415808215,0,1.0300832440074086,-0.19074442568417535,1.3729599332711078,-0.93068121090942468],"max_velocity":[8.5892668976953832,10.512946872612554,1.1336046936436979,10.607453179883507,3.413793545989888,9.6898732785242387,12.269951445958661],"max_acceleration":[4.8354247605857372,5.8982796742171253,5.1007485045989416,3.9314523915494499,7.0637640732096703,0.17904154209398854,10.627597302313342],"max_jerk":[1.5199790478636395,4.5675745742959117,3.8912210686455446,7.4808465137078874,0.60768541357681982,0.58449852207939612,10.754379345325315]})");
+  ASSERT_TRUE(r.ok);
+  EXPECT_EQ(scenarios::check_trajectory(r.input, r.trajectory), "");
+  EXPECT_EQ(r.trajectory.duration, r.trajectory.min_durations[4]);
+
+  otg::Input one(1);
+  one.current_position = {r.input.current_position[5]};
+  one.current_velocity = {r.input.current_velocity[5]};
+  one.current_acceleration = {r.input.current_acceleration[5]};
+  one.target_position = {r.input.target_position[5]};
+  one.target_velocity = {r.input.target_velocity[5]};
+  one.max_velocity = {r.input.max_velocity[5]};
+  one.max_acceleration = {r.input.max_acceleration[5]};
+  one.max_jerk = {r.input.max_jerk[5]};
+  otg::Trajectory t(1);
+  ASSERT_FALSE(otg::is_error(otg::calculate(one, t)));
+  ASSERT_EQ(t.blocked_intervals[0].count, 1u);
+  const double from = t.min_durations[0], to = t.blocked_intervals[0].intervals[0].begin;
+  ASSERT_LT(from + 0.5, to);
+  int unreached = 0;
+  for (int k = 1; k < 400; ++k) {
+    one.minimum_duration = from + (to - from) * k / 400;
+    std::string reason;
+    if (otg::is_error(otg::calculate(one, t, &reason)) || t.duration != *one.minimum_duration ||
+        !scenarios::check_trajectory(one, t).empty()) {
+      ++unreached;
+      ADD_FAILURE() << "minimum_duration " << *one.minimum_duration << ": " << reason << " duration " << t.duration;
+      if (unreached > 5) break;
+    }
+  }
+  EXPECT_EQ(unreached, 0);
+}
+
 // A DOF on its target at its target velocity (5.3e-4 m/s) and zero acceleration: its minimum is 0,
 // and the next profile that ends there is a loop of 0.68 s (-J, +J, -J), so every duration in
 // between is blocked. The families' search found the empty profile on a grid point and missed the
