@@ -2306,29 +2306,21 @@ double family_udud_trough(const Step2Context& c, double x, Profile* out) {
 }
 
 // The arcs of UDUD_PEAK after its first peak s1, lasting R in all: -J y down to a2, +J z up to
-// amax, hold h3, -J w to zero, ending at vf (a2 from a quadratic). False where there are none.
-bool udud_peak_tail(const Step2Context& c, const State& s1, double R, double& y, double& z, double& h3, double& w) {
+// amax, hold h3, -J w to zero, ending at vf (a2 from a quadratic). The end position's residual (NaN
+// where there are none), and the arcs appended to `out` when given (after the caller's first peak).
+double udud_peak_tail(const Step2Context& c, const State& s1, double R, Profile* out) {
   const double J = c.l.jerk, amax = c.l.amax;
   const double a1 = s1.acceleration;
   const double C = s1.velocity + a1 * a1 / (2.0 * J) + amax * amax / J + amax * R - amax * (a1 + 2.0 * amax) / J;
   const double disc = amax * amax - J * (c.vf - C);
-  if (disc < 0.0) return false;
+  if (disc < 0.0) return kNaN;
   const double a2 = amax - std::sqrt(disc);
-  if (a2 > a1 || a2 < c.l.amin) return false;
-  y = (a1 - a2) / J, z = (amax - a2) / J, w = amax / J;
-  h3 = R - y - z - w;
-  return h3 >= 0.0;
-}
-
-// UDUD with the second peak held at amax: +J x, -J down to a2, +J up to amax, hold, -J to zero.
-double family_udud_peak(const Step2Context& c, double x, Profile* out) {
-  const double J = c.l.jerk;
-  const State s1 = integrate(c.s, J, x);
-  double y, z, h3, w;
-  if (!udud_peak_tail(c, s1, c.T - x, y, z, h3, w)) return kNaN;
+  if (a2 > a1 || a2 < c.l.amin) return kNaN;
+  const double y = (a1 - a2) / J, z = (amax - a2) / J, w = amax / J;
+  const double h3 = R - y - z - w;
+  if (h3 < 0.0) return kNaN;
   const State e = integrate(integrate(integrate(integrate(s1, -J, y), J, z), 0.0, h3), -J, w);
   if (out) {
-    out->push(x, J);
     out->push(y, -J);
     out->push(z, J);
     out->push(h3, 0.0);
@@ -2336,6 +2328,12 @@ double family_udud_peak(const Step2Context& c, double x, Profile* out) {
     snap_tail(*out, c.vf);
   }
   return e.position - c.pf;
+}
+
+// UDUD with the second peak held at amax: +J x, -J down to a2, +J up to amax, hold, -J to zero.
+double family_udud_peak(const Step2Context& c, double x, Profile* out) {
+  if (out) out->push(x, c.l.jerk);
+  return udud_peak_tail(c, integrate(c.s, c.l.jerk, x), c.T - x, out);
 }
 
 // UDUD_PEAK with its first peak held at amax too, for h1: +J up to amax, hold, -J down to a2, +J
@@ -2348,20 +2346,11 @@ double family_udud_held_peaks(const Step2Context& c, double h1, Profile* out) {
   const double J = c.l.jerk, amax = c.l.amax;
   const double x = std::max(0.0, (amax - c.s.acceleration) / J);
   const State up = arc_to(c.s, J, x, amax);
-  const State s1 = integrate(up, 0.0, h1);
-  double y, z, h3, w;
-  if (!udud_peak_tail(c, s1, c.T - x - h1, y, z, h3, w)) return kNaN;
-  const State e = integrate(integrate(integrate(integrate(s1, -J, y), J, z), 0.0, h3), -J, w);
   if (out) {
     out->push(x, J, up);
     out->push(h1, 0.0);
-    out->push(y, -J);
-    out->push(z, J);
-    out->push(h3, 0.0);
-    out->push(w, -J);
-    snap_tail(*out, c.vf);
   }
-  return e.position - c.pf;
+  return udud_peak_tail(c, integrate(up, 0.0, h1), c.T - x - h1, out);
 }
 
 // A profile of exactly T with end position p (in original coordinates), for blending.
@@ -2737,37 +2726,30 @@ bool fixed_time_position(const State& start, double pf, double vf, const DofLimi
         }
       }
     }
+    // The members at the roots of a family's residual (x -> end position - pf) on [lo, hi].
+    auto search = [&](auto&& family, double lo, double hi) {
+      auto residual = [&](double x) { return family(x, nullptr); };
+      const int n = find_roots(residual, lo, hi, roots);
+      for (int r = 0; r < n; ++r) {
+        Profile m;
+        m.reset(c.s);
+        if (std::isnan(family(roots[r], &m))) continue;
+        if (consider(m, d)) return true;
+      }
+      return false;
+    };
     const double x_max = std::max(0.0, std::min(Tm, (c.l.amax - c.s.acceleration) / c.l.jerk));
     for (bool late : {false, true}) {
-      auto residual = [&](double x) { return family_udud(c, x, late, nullptr); };
-      const int n = find_roots(residual, 0.0, x_max, roots);
-      for (int r = 0; r < n; ++r) {
-        Profile m;
-        m.reset(c.s);
-        if (std::isnan(family_udud(c, roots[r], late, &m))) continue;
-        if (consider(m, d)) return true;
-      }
+      if (search([&](double x, Profile* out) { return family_udud(c, x, late, out); }, 0.0, x_max)) return true;
     }
     for (auto family : {family_udud_trough, family_udud_peak}) {
-      auto residual = [&](double x) { return family(c, x, nullptr); };
-      const int n = find_roots(residual, 0.0, x_max, roots);
-      for (int r = 0; r < n; ++r) {
-        Profile m;
-        m.reset(c.s);
-        if (std::isnan(family(c, roots[r], &m))) continue;
-        if (consider(m, d)) return true;
-      }
+      if (search([&](double x, Profile* out) { return family(c, x, out); }, 0.0, x_max)) return true;
     }
     // Holding both peaks: from a start below amax (else UDUD_PEAK holds them both already).
     if (c.s.acceleration < c.l.amax) {
       const double h_max = std::max(0.0, Tm - (c.l.amax - c.s.acceleration) / c.l.jerk);
-      auto residual = [&](double h1) { return family_udud_held_peaks(c, h1, nullptr); };
-      const int n = find_roots(residual, 0.0, h_max, roots);
-      for (int r = 0; r < n; ++r) {
-        Profile m;
-        m.reset(c.s);
-        if (std::isnan(family_udud_held_peaks(c, roots[r], &m))) continue;
-        if (consider(m, d)) return true;
+      if (search([&](double h1, Profile* out) { return family_udud_held_peaks(c, h1, out); }, 0.0, h_max)) {
+        return true;
       }
     }
   }

@@ -282,7 +282,7 @@ std::string switch_at_random_cycle(const otg::Input& a, const otg::Input& b, sce
   const double dt = cycle_for(t.duration, 300);
   const long long at = 1 + static_cast<long long>(r.uniform() * std::max(1.0, t.duration / dt));
   const std::string e = run_with_switch(a, b, dt, at);
-  if (e.empty()) return e;
+  if (e.empty()) return {};
   return scenarios::failure_line(a, std::string(what) + fmt(" at cycle %.0f, dt %.17g: ", at, dt) + e + "\n" +
                                         next_label + " " + scenarios::otg_input_line(b));
 }
