@@ -359,11 +359,26 @@ Result calculate(const Input& in, Trajectory& traj, std::string* reason) {
   // The synchronization time: the smallest duration >= every minimum that no DOF blocks, where a
   // blocked duration worth probing (see worth_probing) is blocked only if Step 2 fails there.
   // Step 2 for DOF i at duration T, into `out`.
+  // Just past a blocked interval's begin, where no member of T itself exists, the begin's member
+  // and a cruise for the rest (fixed_time_position_past): three DOFs fed back 0.21 s before the end
+  // of a 42 s motion, each recalculated every cycle, had their minima (two of them isolated) 4.2e-12
+  // s past the begin of the third's interval, which had been slowed down to its slowest members;
+  // the synchronization went to that interval's end, 83 s (OtgGenerator seed 101 problem 297740).
   auto step2 = [&](std::size_t i, double T, Profile& out) {
     const State s = state_of(in, i);
     const DofLimits l = limits_of(in, i);
-    return velocity_interface ? detail::fixed_time_velocity(s, in.target_velocity[i], l, T, out)
-                              : detail::fixed_time_position(s, in.target_position[i], in.target_velocity[i], l, T, out);
+    if (velocity_interface) return detail::fixed_time_velocity(s, in.target_velocity[i], l, T, out);
+    if (detail::fixed_time_position(s, in.target_position[i], in.target_velocity[i], l, T, out)) return true;
+    const BlockedIntervals& b = traj.blocked_intervals[i];
+    if (b.blocks(T)) return false;
+    for (std::size_t k = 0; k < b.count; ++k) {
+      const Interval& iv = b.intervals[k];
+      if (iv.begin < T && T < iv.end &&
+          detail::fixed_time_position_past(s, in.target_position[i], in.target_velocity[i], l, iv.begin, T, out)) {
+        return true;
+      }
+    }
+    return false;
   };
   auto step2_reaches = [&](std::size_t i, double T) {
     Profile probe;

@@ -2794,6 +2794,18 @@ bool fixed_time_position(const State& start, double pf, double vf, const DofLimi
          (braked_only_exactly(start, l) && fixed_time_position(start, pf, vf, l, T, profile, BrakeFor::velocity_exact));
 }
 
+bool fixed_time_position_past(const State& start, double pf, double vf, const DofLimits& l, double reachable,
+                              double duration, Profile& profile) {
+  if (!(duration > reachable) || !fixed_time_position(start, pf, vf, l, reachable, profile)) return false;
+  profile.push(duration - reachable, 0.0);
+  // The cruise moves the end by vf·(duration - reachable), the begin's rounding at vf: allowed up to
+  // a tenth of the accuracy, as a remainder's past (it would otherwise end 1e-12 m off at 2.1 m, not
+  // on its target to the rounding of a member of that motion).
+  bool on_target = false;
+  return valid_profile(profile, Target{pf, vf, true}, l, &on_target) &&
+         (on_target || std::abs(profile.end().position - pf) <= 1e-9 * std::max(1.0, std::abs(pf)));
+}
+
 bool time_optimal_velocity(const State& start, double vf, const DofLimits& l, Profile& profile) {
   profile.reset(start);
   const State s = brake(start, l, profile, BrakeFor::acceleration);

@@ -184,6 +184,13 @@ bool time_optimal_position_by_search(const State& start, double pf, double vf, c
 bool fixed_time_position(const State& start, double pf, double vf, const DofLimits& limits, double duration,
                          Profile& profile);
 
+/// Step 2 at a `duration` within rounding past `reachable`, the begin of a blocked interval (which
+/// BlockedIntervals::blocks admits as reachable): the member of duration `reachable`, then a cruise
+/// at vf for the rest, where that still ends on the target. A begin is known only to rounding, and
+/// a DOF slowed down to its slowest member for a whole motion ends up next to one.
+bool fixed_time_position_past(const State& start, double pf, double vf, const DofLimits& limits, double reachable,
+                              double duration, Profile& profile);
+
 /// Step 1, velocity interface: the time-optimal profile to (vf, 0), position free.
 bool time_optimal_velocity(const State& start, double vf, const DofLimits& limits, Profile& profile);
 

@@ -210,6 +210,31 @@ TEST(OtgGenerator, SlowedDownDofRecalculatedEveryCycleStaysOnItsTarget) {
   EXPECT_NEAR(t.profiles[0].end().position, at_cycle_130.input.target_position[0], 1e-11);
 }
 
+// Three DOFs each reverse at their velocity limits over 42 s; DOF 1 is slowed down to its slowest
+// members throughout (found by the test above at 100 times its size, seed 101 problem 297740).
+// Fed back 0.21 s before the end, DOFs 0 and 2 are on their last arcs, isolated minima 2.7e-13 s
+// apart, and DOF 1's slowest member there lasts 4.2e-12 s less: the begin of its blocked interval,
+// known only to rounding. Step 2 found no member of the duration itself, and the synchronization
+// went to that interval's end, 83 s. DOF 1 now takes its slowest member and cruises the rest.
+TEST(OtgGenerator, DofSlowedDownToItsSlowestMembersFinishesWithTheOthers) {
+  const scenarios::OtgParse problem = scenarios::parse_otg_input(
+      R"({"dofs":3,"synchronization":"time","current_position":[0.83614453200949523,2.0999612647280039,-2.7527634644494685],"current_velocity":[0.50682514075293184,0.24707742609132569,0],"current_acceleration":[-0.0022555680624341684,0,-0.0027329473817537704],"target_position":[0.53353856342663653,2.0999612647280039,-1.8608859968195359],"target_velocity":[-0.50682514075293184,-0.24707742609132569,-0.022775608859631223],"max_velocity":[0.50682514075293184,0.24707742609132569,0.023440464310956956],"max_acceleration":[0.027778642319371289,0.011975183153225545,0.015437980165678716],"max_jerk":[25.115937639959217,0.038620877649870565,0.41001326103340763]})");
+  ASSERT_TRUE(problem.ok) << problem.error;
+  EXPECT_EQ(recalculated_every_cycle(problem.input), "");
+
+  const scenarios::OtgParse last_cycle = scenarios::parse_otg_input(
+      R"({"dofs":3,"synchronization":"time","current_position":[0.63891719430716054,2.1516001647286691,-1.856403767743251],"current_velocity":[-0.5010316797787443,-0.2467956459695145,-0.019837994098820533],"current_acceleration":[-0.027778642319371289,-0.0028193100314257025,-0.015437980165678716],"target_position":[0.53353856342663653,2.0999612647280039,-1.8608859968195359],"target_velocity":[-0.50682514075293184,-0.24707742609132569,-0.022775608859631223],"max_velocity":[0.50682514075293184,0.24707742609132569,0.023440464310956956],"max_acceleration":[0.027778642319371289,0.011975183153225545,0.015437980165678716],"max_jerk":[25.115937639959217,0.038620877649870565,0.41001326103340763]})");
+  ASSERT_TRUE(last_cycle.ok) << last_cycle.error;
+  otg::Trajectory t(3);
+  std::string reason;
+  ASSERT_FALSE(otg::is_error(otg::calculate(last_cycle.input, t, &reason))) << reason;
+  EXPECT_EQ(scenarios::check_trajectory(last_cycle.input, t), "");
+  EXPECT_NEAR(t.duration, std::max(t.min_durations[0], t.min_durations[2]), 1e-12);
+  ASSERT_EQ(t.blocked_intervals[1].count, 1u);
+  EXPECT_GT(t.duration, t.blocked_intervals[1].intervals[0].begin);  // just past it
+  EXPECT_NEAR(t.profiles[1].end().position, last_cycle.input.target_position[1], 1e-11);
+}
+
 // Runs the generator from `in`; at cycle `switch_cycle` replaces the target (and/or limits) by
 // `next`'s; checks continuity every cycle and the new trajectory from the switch state.
 std::string run_with_switch(const otg::Input& start, const otg::Input& next, double dt, long long switch_cycle) {
