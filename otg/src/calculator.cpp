@@ -358,12 +358,12 @@ Result calculate(const Input& in, Trajectory& traj, std::string* reason) {
 
   // The synchronization time: the smallest duration >= every minimum that no DOF blocks, where a
   // blocked duration worth probing (see worth_probing) is blocked only if Step 2 fails there.
-  // Step 2 for DOF i at duration T, into `out`.
-  // Just past a blocked interval's begin, where no member of T itself exists, the begin's member
-  // and a cruise for the rest (fixed_time_position_past): three DOFs fed back 0.21 s before the end
-  // of a 42 s motion, each recalculated every cycle, had their minima (two of them isolated) 4.2e-12
-  // s past the begin of the third's interval, which had been slowed down to its slowest members;
-  // the synchronization went to that interval's end, 83 s (OtgGenerator seed 101 problem 297740).
+  // Step 2 for DOF i at duration T, into `out`. Just past a blocked interval's begin, where no
+  // member of T itself exists, the begin's member and a cruise for the rest
+  // (fixed_time_position_past): fed back 0.21 s before the end of a 42 s motion, recalculated every
+  // cycle, two DOFs' minima (isolated) lay 4.2e-12 s past the begin of the interval of a third,
+  // slowed down to its slowest members, and the synchronization went to that interval's end, 83 s
+  // (OtgGenerator seed 101 problem 297740).
   auto step2 = [&](std::size_t i, double T, Profile& out) {
     const State s = state_of(in, i);
     const DofLimits l = limits_of(in, i);
