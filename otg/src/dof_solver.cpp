@@ -2796,8 +2796,10 @@ bool fixed_time_position(const State& start, double pf, double vf, const DofLimi
 
 bool fixed_time_position_past(const State& start, double pf, double vf, const DofLimits& l, double reachable,
                               double duration, Profile& profile) {
-  if (!(duration > reachable) || !fixed_time_position(start, pf, vf, l, reachable, profile)) return false;
-  profile.push(duration - reachable, 0.0);
+  if (!(duration > reachable) || !fixed_time_position(start, pf, vf, l, reachable, profile) ||
+      !profile.push(duration - reachable, 0.0)) {
+    return false;
+  }
   // The cruise moves the end by vf·(duration - reachable), the begin's rounding at vf: allowed up to
   // a tenth of the accuracy, as a remainder's past (it would otherwise end 1e-12 m off at 2.1 m, not
   // on its target to the rounding of a member of that motion).
