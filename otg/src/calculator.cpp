@@ -57,7 +57,7 @@ bool safe_state(double v, double a, const DofLimits& l, bool velocity_interface)
 // square root of δ over the motion's own extent (a 5e-11 m motion at 2.5 m: a spurious interval of
 // 3e-3 of its duration, inside which a valid profile exists).
 bool worth_probing(const Interval& iv, double t, const Profile& fastest, double target_position) {
-  if (std::abs(iv.begin - fastest.duration()) <= 1e-12 * std::max(1.0, t)) return true;
+  if (std::abs(iv.begin - fastest.duration()) <= 8.0 * std::sqrt(kEps) * std::max(1.0, t)) return true;
   if (t - iv.begin <= 8.0 * std::sqrt(kEps) * t) return true;
   const double extent = std::max(std::abs(target_position - fastest.start.position), detail::motion_extent(fastest));
   const double magnitude = std::max(std::abs(fastest.start.position), std::abs(target_position));
@@ -418,7 +418,18 @@ Result calculate(const Input& in, Trajectory& traj, std::string* reason) {
   if (in.synchronization == Synchronization::phase && phase_synchronize(in, traj, trivial_line)) {
     traj.phase_synchronized = true;
     for (std::size_t i = 0; i < n; ++i) {
-      if (!in.enabled[i]) hold_acceleration(state_of(in, i), traj.duration, traj.profiles[i]);
+      if (!in.enabled[i]) {
+        hold_acceleration(state_of(in, i), traj.duration, traj.profiles[i]);
+        continue;
+      }
+      // Each DOF's part of the line is a valid profile of the line's duration, within its own
+      // limits: an interval said to block it begins there at the earliest (as a probe reports, above).
+      BlockedIntervals& b = traj.blocked_intervals[i];
+      for (std::size_t k = 0; k < b.count; ++k) {
+        if (traj.duration > b.intervals[k].begin && traj.duration < b.intervals[k].end) {
+          b.intervals[k].begin = traj.duration;
+        }
+      }
     }
     return Result::working;
   }

@@ -923,6 +923,30 @@ TEST(OtgProperty, TinyMotionsFromRestAtTheTargetAreReproduced) {
       0.003);
 }
 
+// A state 0.618 s into a 0.624 s phase-synchronized motion of two DOFs on their last arcs (found by
+// the `edge` suite at 10 times its size, seed 102 problem 227642): DOF 1's minimum, 2.2e-9 s before
+// DOF 0's, is reported isolated, its blocked interval beginning 2.1e-12 s before it (both known
+// only to rounding), and lasting to 0.98 s. The line reaches both targets at DOF 0's minimum, so
+// DOF 1 has a member there: time synchronization went to 0.98 s, as the interval's begin was not
+// the minimum to 1e-12 s and so not probed, and the line's duration was reported inside a blocked
+// interval. Such a begin is now probed to the square root of rounding, and a line's duration begins
+// any interval that held it.
+TEST(OtgProperty, MinimumJustBeforeAnotherDofsIsReachedByBothSynchronizations) {
+  const char* line =
+      R"({"dofs":2,"synchronization":"time","current_position":[4.4065253172087093,-3.0063196325503898],"current_velocity":[0.024995340161470047,0.033317259949596681],"current_acceleration":[0.0071611922606976686,0.0095454313707035998],"target_position":[4.4066759269783971,-3.0061188789373072],"target_velocity":[0.025016902692454893,0.033346001484832945],"max_velocity":[19.849592894450875,0.033346001484832945],"max_acceleration":[1.0262805609842689,0.17816388333909225],"max_jerk":[1.1891617600625852,1.5890821004152296]})";
+  const Solved time = solve_line(line);
+  ASSERT_TRUE(time.ok);
+  EXPECT_EQ(scenarios::check_trajectory(time.input, time.trajectory), "");
+  EXPECT_EQ(time.trajectory.duration, time.trajectory.min_durations[0]);
+  otg::Input phase = time.input;
+  phase.synchronization = otg::Synchronization::phase;
+  otg::Trajectory t(2);
+  ASSERT_FALSE(otg::is_error(otg::calculate(phase, t)));
+  EXPECT_TRUE(t.phase_synchronized);
+  EXPECT_EQ(scenarios::check_trajectory(phase, t), "");
+  EXPECT_NEAR(t.duration, time.trajectory.duration, 1e-15);
+}
+
 // A DOF that must gain 1.09 m/s at amax = 0.179 m/s², so that every member holds amax for most of
 // its duration (found by the soak, seed 1139 problem 181608, a `ruckig` problem: calculate failed
 // with error_synchronization at DOF 4's 7.09 s). Between the members holding amax last (UDUD_PEAK,
@@ -1191,18 +1215,30 @@ bool needs_recovery(const otg::Input& in) {
 }
 
 // The state along the straight line of a collinear input, against the tightest scaled limits (the
-// documented rule of phase synchronization): does it need recovery there?
+// documented rule of phase synchronization): does it need recovery there? The line's direction is
+// the largest of the input's vectors (displacement, velocity change, current velocity and
+// acceleration, target velocity): for a DOF at rest at its target with an acceleration, that of
+// the acceleration, not the displacement, which is zero.
 bool line_state_needs_recovery(const otg::Input& in) {
   const std::size_t n = in.dofs();
   const bool velocity = in.control_interface == otg::ControlInterface::velocity;
   std::vector<double> d(n, 0.0);
   double norm = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!in.enabled[i]) continue;
-    d[i] = velocity ? in.target_velocity[i] - in.current_velocity[i] : in.target_position[i] - in.current_position[i];
-    norm += d[i] * d[i];
+  for (int which = 0; which < 5; ++which) {
+    std::vector<double> c(n, 0.0);
+    double c_norm = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!in.enabled[i]) continue;
+      c[i] = which == 0   ? (velocity ? 0.0 : in.target_position[i] - in.current_position[i])
+             : which == 1 ? in.target_velocity[i] - in.current_velocity[i]
+             : which == 2 ? in.current_velocity[i]
+             : which == 3 ? in.current_acceleration[i]
+                          : in.target_velocity[i];
+      c_norm += c[i] * c[i];
+    }
+    c_norm = std::sqrt(c_norm);
+    if (c_norm > norm) d = c, norm = c_norm;
   }
-  norm = std::sqrt(norm);
   if (norm == 0.0) return false;
   double s_v = 0, s_a = 0, vmax = INFINITY, vmin = -INFINITY, amax = INFINITY, amin = -INFINITY, jerk = INFINITY;
   for (std::size_t i = 0; i < n; ++i) {
