@@ -11,7 +11,6 @@
 #include "reflexplan/otg/calculator.hpp"
 #include "reflexplan/otg/generator.hpp"
 #include "reflexplan/scenarios/otg_check.hpp"
-#include "reflexplan/scenarios/otg_json.hpp"
 #include "test_support.hpp"
 
 namespace {
@@ -20,6 +19,8 @@ using namespace reflexplan;
 using reflexplan::testing::family_of;
 using reflexplan::testing::problem_count;
 using reflexplan::testing::run_problems;
+using reflexplan::testing::solve_line;
+using reflexplan::testing::Solved;
 using scenarios::Family;
 
 std::string fmt(const char* f, double a, double b = 0, double c = 0, double d = 0) {
@@ -193,17 +194,15 @@ TEST(OtgGenerator, RecalculationEveryCycleDoesNotDrift) {
 // cycle 199 the last arc, beyond what a remainder may miss, gave way to a loop: 346 s instead of
 // 2.1 s. A root is now clamped from its rounding only.
 TEST(OtgGenerator, SlowedDownDofRecalculatedEveryCycleStaysOnItsTarget) {
-  const scenarios::OtgParse problem = scenarios::parse_otg_input(
+  const Solved problem = solve_line(
       R"({"dofs":4,"synchronization":"time","current_position":[1.0403528405374374,-3.4390982323615131,3.5618342164077368,1.6320511385022749],"current_velocity":[93.298171178234369,0,4.0640952082059716,0],"current_acceleration":[0,0,0,-0.78086184057013419],"target_position":[1.9423025164864893,9.9594210490148978,-2.9752841565101487,1.642970020540014],"target_velocity":[-93.298171178234369,-0.067438853924036632,-2.8635452733041196,-0.11023870380787554],"max_velocity":[93.298171178234369,0.067438853924036632,4.0640952082059716,0.18758496139372013],"max_acceleration":[1.4349679963910513,40.020839657634596,63.659593959585173,13.572820336035393],"max_jerk":[0.03421839521963696,0.012626476102229018,0.032467201560780763,0.20575462713292406]})");
-  ASSERT_TRUE(problem.ok) << problem.error;
+  ASSERT_TRUE(problem.ok);
   EXPECT_EQ(recalculated_every_cycle(problem.input), "");
 
-  const scenarios::OtgParse at_cycle_130 = scenarios::parse_otg_input(
+  const Solved at_cycle_130 = solve_line(
       R"({"dofs":4,"synchronization":"time","current_position":[5312.3743643246671,5.4319518078563531,32.411786806675593,-1.0007208747759173],"current_velocity":[-40.310859916899695,0.067438853924036632,-0.14214135926849433,0.037585804981130982],"current_acceleration":[-1.3928163141859022,0,0,0],"target_position":[1.9423025164864893,9.9594210490148978,-2.9752841565101487,1.642970020540014],"target_velocity":[-93.298171178234369,-0.067438853924036632,-2.8635452733041196,-0.11023870380787554],"max_velocity":[93.298171178234369,0.067438853924036632,4.0640952082059716,0.18758496139372013],"max_acceleration":[1.4349679963910513,40.020839657634596,63.659593959585173,13.572820336035393],"max_jerk":[0.03421839521963696,0.012626476102229018,0.032467201560780763,0.20575462713292406]})");
-  ASSERT_TRUE(at_cycle_130.ok) << at_cycle_130.error;
-  otg::Trajectory t(4);
-  std::string reason;
-  ASSERT_FALSE(otg::is_error(otg::calculate(at_cycle_130.input, t, &reason))) << reason;
+  ASSERT_TRUE(at_cycle_130.ok);
+  const otg::Trajectory& t = at_cycle_130.trajectory;
   EXPECT_EQ(scenarios::check_trajectory(at_cycle_130.input, t), "");
   ASSERT_LT(t.min_durations[0], t.duration - 1.0);  // DOF 0 is slowed down (Step 2)
   // To the rounding of the positions it passes (ulp(5312 m) = 9.1e-13 m), not merely within 1e-8.
@@ -217,17 +216,15 @@ TEST(OtgGenerator, SlowedDownDofRecalculatedEveryCycleStaysOnItsTarget) {
 // known only to rounding. Step 2 found no member of the duration itself, and the synchronization
 // went to that interval's end, 83 s. DOF 1 now takes its slowest member and cruises the rest.
 TEST(OtgGenerator, DofSlowedDownToItsSlowestMembersFinishesWithTheOthers) {
-  const scenarios::OtgParse problem = scenarios::parse_otg_input(
+  const Solved problem = solve_line(
       R"({"dofs":3,"synchronization":"time","current_position":[0.83614453200949523,2.0999612647280039,-2.7527634644494685],"current_velocity":[0.50682514075293184,0.24707742609132569,0],"current_acceleration":[-0.0022555680624341684,0,-0.0027329473817537704],"target_position":[0.53353856342663653,2.0999612647280039,-1.8608859968195359],"target_velocity":[-0.50682514075293184,-0.24707742609132569,-0.022775608859631223],"max_velocity":[0.50682514075293184,0.24707742609132569,0.023440464310956956],"max_acceleration":[0.027778642319371289,0.011975183153225545,0.015437980165678716],"max_jerk":[25.115937639959217,0.038620877649870565,0.41001326103340763]})");
-  ASSERT_TRUE(problem.ok) << problem.error;
+  ASSERT_TRUE(problem.ok);
   EXPECT_EQ(recalculated_every_cycle(problem.input), "");
 
-  const scenarios::OtgParse last_cycle = scenarios::parse_otg_input(
+  const Solved last_cycle = solve_line(
       R"({"dofs":3,"synchronization":"time","current_position":[0.63891719430716054,2.1516001647286691,-1.856403767743251],"current_velocity":[-0.5010316797787443,-0.2467956459695145,-0.019837994098820533],"current_acceleration":[-0.027778642319371289,-0.0028193100314257025,-0.015437980165678716],"target_position":[0.53353856342663653,2.0999612647280039,-1.8608859968195359],"target_velocity":[-0.50682514075293184,-0.24707742609132569,-0.022775608859631223],"max_velocity":[0.50682514075293184,0.24707742609132569,0.023440464310956956],"max_acceleration":[0.027778642319371289,0.011975183153225545,0.015437980165678716],"max_jerk":[25.115937639959217,0.038620877649870565,0.41001326103340763]})");
-  ASSERT_TRUE(last_cycle.ok) << last_cycle.error;
-  otg::Trajectory t(3);
-  std::string reason;
-  ASSERT_FALSE(otg::is_error(otg::calculate(last_cycle.input, t, &reason))) << reason;
+  ASSERT_TRUE(last_cycle.ok);
+  const otg::Trajectory& t = last_cycle.trajectory;
   EXPECT_EQ(scenarios::check_trajectory(last_cycle.input, t), "");
   EXPECT_NEAR(t.duration, std::max(t.min_durations[0], t.min_durations[2]), 1e-12);
   ASSERT_EQ(t.blocked_intervals[1].count, 1u);

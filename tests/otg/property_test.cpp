@@ -30,6 +30,8 @@ using namespace reflexplan;
 using reflexplan::testing::family_of;
 using reflexplan::testing::problem_count;
 using reflexplan::testing::run_problems;
+using reflexplan::testing::solve_line;
+using reflexplan::testing::Solved;
 using scenarios::Family;
 
 std::string family_check(Family family, const scenarios::RandomOptions& options, const scenarios::PropertyOptions& po,
@@ -37,32 +39,6 @@ std::string family_check(Family family, const scenarios::RandomOptions& options,
   const otg::Input in = scenarios::random_problem(family, random, options);
   const std::string failure = scenarios::check_problem(in, random, po);
   return failure.empty() ? failure : scenarios::failure_line(in, failure);
-}
-
-// A problem given as a JSON line, calculated; `ok` is false (and the test has failed, naming the
-// line) when it does not parse or calculate.
-struct Solved {
-  otg::Input input;
-  otg::Trajectory trajectory;
-  bool ok = false;
-};
-
-Solved solve_line(const char* line) {
-  Solved r;
-  const scenarios::OtgParse parsed = scenarios::parse_otg_input(line);
-  if (!parsed.ok) {
-    ADD_FAILURE() << parsed.error << "\n" << line;
-    return r;
-  }
-  r.input = parsed.input;
-  r.trajectory = otg::Trajectory(r.input.dofs());
-  std::string reason;
-  if (otg::is_error(otg::calculate(r.input, r.trajectory, &reason))) {
-    ADD_FAILURE() << reason << "\n" << line;
-    return r;
-  }
-  r.ok = true;
-  return r;
 }
 
 // `r` recalculated from its own state at time `t` (criterion iv); `ok` is false (and the test has

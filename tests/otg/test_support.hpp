@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "reflexplan/otg/calculator.hpp"
 #include "reflexplan/scenarios/otg_json.hpp"
 #include "reflexplan/scenarios/otg_property.hpp"
 #include "reflexplan/scenarios/otg_random.hpp"
@@ -70,6 +71,32 @@ inline void run_problems(const char* name, std::uint64_t stream, std::uint64_t c
   }
   EXPECT_LE(failures, budget) << name << ": " << failures << " of " << count
                               << " problems failed (REFLEXPLAN_TEST_SEED=" << seed << " reproduces them)";
+}
+
+/// A problem given as a JSON line, calculated; `ok` is false (and the test has failed, naming the
+/// line) when it does not parse or calculate.
+struct Solved {
+  otg::Input input;
+  otg::Trajectory trajectory;
+  bool ok = false;
+};
+
+inline Solved solve_line(const char* line) {
+  Solved r;
+  const scenarios::OtgParse parsed = scenarios::parse_otg_input(line);
+  if (!parsed.ok) {
+    ADD_FAILURE() << parsed.error << "\n" << line;
+    return r;
+  }
+  r.input = parsed.input;
+  r.trajectory = otg::Trajectory(r.input.dofs());
+  std::string reason;
+  if (otg::is_error(otg::calculate(r.input, r.trajectory, &reason))) {
+    ADD_FAILURE() << reason << "\n" << line;
+    return r;
+  }
+  r.ok = true;
+  return r;
 }
 
 }  // namespace reflexplan::testing
