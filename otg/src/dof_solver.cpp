@@ -927,13 +927,14 @@ struct Step1Context {
   DofLimits l;    // mirrored limits
 };
 
-// The first arc of ACC0 and ACC0_ACC1: +J from the start up to amax, ending on it (arc_to; none
-// from a start at or above it).
+// The first arc of ACC0, ACC0_ACC1 and Step 2's UDUD_HELD_PEAKS: +J from the start up to amax,
+// ending on it (arc_to; none from a start at or above it).
 struct RiseToAmax {
   double t1;
   State end;
-  explicit RiseToAmax(const Step1Context& c)
-      : t1(std::max(0.0, (c.l.amax - c.s.acceleration) / c.l.jerk)), end(arc_to(c.s, c.l.jerk, t1, c.l.amax)) {}
+  RiseToAmax(const State& s, const DofLimits& l)
+      : t1(std::max(0.0, (l.amax - s.acceleration) / l.jerk)), end(arc_to(s, l.jerk, t1, l.amax)) {}
+  explicit RiseToAmax(const Step1Context& c) : RiseToAmax(c.s, c.l) {}
 };
 
 // The member +J t1, [hold t2,] -J td, +J tu (NONE without the hold; ACC0 with it, t1 up to amax):
@@ -2343,14 +2344,12 @@ double family_udud_peak(const Step2Context& c, double x, Profile* out) {
 // 1139 problem 181608: a `ruckig` DOF gaining 1.09 m/s at amax = 0.179 m/s² in 7.09 s had no
 // member there, and calculate failed with error_synchronization).
 double family_udud_held_peaks(const Step2Context& c, double h1, Profile* out) {
-  const double J = c.l.jerk, amax = c.l.amax;
-  const double x = std::max(0.0, (amax - c.s.acceleration) / J);
-  const State up = arc_to(c.s, J, x, amax);
+  const RiseToAmax rise(c.s, c.l);
   if (out) {
-    out->push(x, J, up);
+    out->push(rise.t1, c.l.jerk, rise.end);
     out->push(h1, 0.0);
   }
-  return udud_peak_tail(c, integrate(up, 0.0, h1), c.T - x - h1, out);
+  return udud_peak_tail(c, integrate(rise.end, 0.0, h1), c.T - rise.t1 - h1, out);
 }
 
 // A profile of exactly T with end position p (in original coordinates), for blending.
@@ -2747,7 +2746,7 @@ bool fixed_time_position(const State& start, double pf, double vf, const DofLimi
     }
     // Holding both peaks: from a start below amax (else UDUD_PEAK holds them both already).
     if (c.s.acceleration < c.l.amax) {
-      const double h_max = std::max(0.0, Tm - (c.l.amax - c.s.acceleration) / c.l.jerk);
+      const double h_max = std::max(0.0, Tm - RiseToAmax(c.s, c.l).t1);
       if (search([&](double h1, Profile* out) { return family_udud_held_peaks(c, h1, out); }, 0.0, h_max)) {
         return true;
       }
