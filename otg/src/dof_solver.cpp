@@ -541,20 +541,24 @@ double velocity_excess(const Profile& p, std::size_t first, const DofLimits& l) 
 }
 
 // A velocity difference from a state fed back from a longer motion to a target it is meant to reach
-// exactly: rounding when it is within 1e-12 of the velocities that motion can have had (the
-// velocity limits, and what a full acceleration arc adds, e.g. the overshoot of a Variant B start
-// at a limit), but never more than 1e-9 of the target (a tenth of the accuracy), so that a
-// small, real velocity change under a large acceleration limit and a small jerk is not taken for it
-// — except for the rounding of those velocities themselves, 4·eps of them, where that is larger, up
-// to 4e-9 of the target: a Variant B brake from amin = -265 m/s² at a jerk of 0.02 m/s³ (amin²/J =
-// 3.5e6 m/s) swings through 1.8e6 m/s over hours, and its last arcs carry 1.6e-9 m/s of it, which a
-// recalculation took for a change of 0.6 ms (soak seeds 287 and 299).
-bool within_past_rounding(double difference, double v, double vt, double a, const DofLimits& l) {
+// exactly (from v with acceleration a to vt): rounding when it is within 1e-12 of the velocities
+// that motion can have had (the velocity limits, and what a full acceleration arc adds, e.g. the
+// overshoot of a Variant B start at a limit), but never more than 1e-9 of the target (a tenth of
+// the accuracy), so that a small, real velocity change under a large acceleration limit and
+// a small jerk is not taken for it — except for the rounding of those velocities themselves, 4·eps
+// of them, where that is larger, up to 4e-9 of the target: a Variant B brake from amin = -265 m/s²
+// at a jerk of 0.02 m/s³ (amin²/J = 3.5e6 m/s) swings through 1.8e6 m/s over hours, and its last
+// arcs carry 1.6e-9 m/s of it, which a recalculation took for a change of 0.6 ms (soak seeds 287
+// and 299).
+double past_velocity_rounding(double v, double vt, double a, const DofLimits& l) {
   const double past = std::max({l.vmax, -l.vmin, l.amax * l.amax / l.jerk, l.amin * l.amin / l.jerk});
   const double scale = std::abs(v) + std::abs(vt) + a * a / l.jerk + past;
   const double target = std::max(1.0, std::abs(vt));
   const double cap = std::max(1e-9 * target, std::min(4.0 * kEps * past, 4e-9 * target));
-  return std::abs(difference) <= std::min(1e-12 * scale, cap);
+  return std::min(1e-12 * scale, cap);
+}
+bool within_past_rounding(double difference, double v, double vt, double a, const DofLimits& l) {
+  return std::abs(difference) <= past_velocity_rounding(v, vt, a, l);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -2026,17 +2030,107 @@ enum class ChangeFit { refused, on_target, near_miss };
   return judge_velocity_change(s, pf, vf, l, to_target.plain, to_target.plain_end, false, m);
 }
 
-// The change snapped by the past's rounding; where that one is refused and the plain rule gives
-// another, the plain change. A velocity difference within the past's rounding is not always
-// rounding: where the jerk is small against the acceleration limit (amax²/J of 3.8e5 m/s against
-// 1.2 m/s), the allowance reaches 1e-9 m/s, and the arc that difference needs still lasts 8 µs.
-// Snapped, the change missed by 1.9e-5 m; the plain one, 2.5 ms long, ended 3.5e-12 m off, and
-// without it the families' next member took 39 s (seed 717: 165 s instead of 2.5 ms).
+// A velocity change whose end position is ill-conditioned in its end velocity: a small peak (or
+// acceleration limit) at speed, where the end moves by about |vf|/|peak| per m/s of end velocity
+// (1.6e5 s for a peak of 6.9e-5 m/s² at 22 m/s). A state fed back from such a tail carries a
+// velocity error of some ten units in its last place from its past, and the change exact in the
+// velocity then misses the target by up to the accuracy or beyond it (2.9e-8 m at 1.5 m), while the
+// families' member, the same arcs ending on the target position, sits on their boundary and is found
+// from some states and not from others. Recalculated every cycle, the minimum moved by 1e-9 s from
+// state to state, and a DOF held to its isolated minimum took a loop (`OtgGenerator` seed 108
+// problems 13745 and 154022 at 100 times the suite's size: 201 s and 212 s instead of the 1 s
+// left). The same arcs solved for the position instead end off the target velocity by what the
+// state's velocity carries; where that is a past's rounding (within_past_rounding), the change is on
+// the target. Elsewhere the end is well-conditioned, and the velocity it would need is far beyond.
+//
+// Whether the arcs of `change` (ending at `e`) could end on the target so: the miss over the end's
+// slope in the velocity (about |vf|/|peak| + the duration: a peak moved to end dv higher adds dv/|peak|
+// to the arcs' time, at about vf) within the largest past's rounding (4e-9 of the target velocity).
+// A cheap screen before the search, without a division.
+[[gnu::always_inline]] inline bool may_end_on_target_by_its_velocity(double pf, double vf, const VelocityChange& change,
+                                                                     const State& e) {
+  // A single arc has no peak or plateau to move.
+  if (!(change.t2 > 0.0 || change.t1 > 0.0) || change.peak == 0.0) return false;
+  const double peak = std::abs(change.peak);
+  return std::abs(e.position - pf) * peak <=
+         8e-9 * std::max(1.0, std::abs(vf)) * (std::abs(vf) + peak * change.duration());
+}
+
+// The arcs of `change` with their one free parameter moved so that they end on pf (with zero
+// acceleration): the plateau's length, else the peak. Into `out` where they end on the target with
+// an integrated end velocity within a past's rounding of vf (kept at vf exactly).
+[[gnu::noinline, gnu::cold]] bool velocity_change_on_target(const State& s, double pf, double vf, const DofLimits& l,
+                                                            const VelocityChange& change, Profile& out) {
+  const bool plateau = change.t2 > 0.0;
+  const double j = change.j1, limit = j > 0.0 ? l.amax : l.amin;
+  auto arcs = [&](double x) {
+    VelocityChange c = change;
+    if (plateau) {
+      c.t2 = x;
+    } else {
+      c.peak = x;
+      c.t1 = (x - s.acceleration) / j;
+      c.t3 = x / j;
+    }
+    return c;
+  };
+  auto valid = [&](double x) {
+    return plateau ? x >= 0.0 : (x - s.acceleration) / j >= 0.0 && x / j >= 0.0 && std::abs(x) <= std::abs(limit);
+  };
+  auto residual = [&](double x) { return apply(s, arcs(x)).position - pf; };
+  // Secant steps from the change itself and a point 1e-6 of it away.
+  double x0 = plateau ? change.t2 : change.peak, x1 = x0 * (1.0 + 1e-6);
+  double f0 = residual(x0), f1 = residual(x1);
+  const double target_scale = std::max(1.0, std::abs(pf));
+  for (int it = 0; it < 8 && f1 != 0.0 && f1 != f0; ++it) {
+    const double x2 = x1 - f1 * (x1 - x0) / (f1 - f0);
+    if (!valid(x2) || x2 == x1) break;
+    x0 = x1;
+    f0 = f1;
+    x1 = x2;
+    f1 = residual(x1);
+    if (std::abs(f1) <= 4.0 * kEps * target_scale) break;
+  }
+  if (!valid(x1) || !(std::abs(f1) <= 1e-9 * target_scale)) return false;
+  const VelocityChange c = arcs(x1);
+  Profile m;
+  m.reset(s);
+  if (plateau) {
+    m.push(c.t1, c.j1, arc_to(s, c.j1, c.t1, c.peak));  // as apply(): the plateau holds the limit exactly
+  } else {
+    m.push(c.t1, c.j1);
+  }
+  m.push(c.t2, 0.0);
+  m.push(c.t3, c.j3);
+  const State end = m.end();
+  if (!within_past_rounding(end.velocity - vf, s.velocity, vf, s.acceleration, l) ||
+      !(std::abs(end.acceleration) <= 1e-12 * std::abs(limit))) {
+    return false;
+  }
+  // Validated as integrated; kept ending exactly at the target velocity (as the velocity change is).
+  if (!valid_profile(m, {pf, vf, true}, l)) return false;
+  m.snap_end({end.position, vf, 0.0});
+  out = m;
+  return true;
+}
+
 ChangeFit final_velocity_change(const State& s, double pf, double vf, const DofLimits& l,
                                 const ChangeToTarget& to_target, Profile& m) {
-  const ChangeFit past = judge_velocity_change(s, pf, vf, l, to_target.past, to_target.past_end, true, m);
-  if (past != ChangeFit::refused || !to_target.rules_differ) return past;
-  return judge_plain_change(s, pf, vf, l, to_target, m);
+  ChangeFit fit = judge_velocity_change(s, pf, vf, l, to_target.past, to_target.past_end, true, m);
+  const VelocityChange* change = &to_target.past;
+  const State* end = &to_target.past_end;
+  if (fit == ChangeFit::refused && to_target.rules_differ) {
+    fit = judge_plain_change(s, pf, vf, l, to_target, m);
+    change = &to_target.plain;
+    end = &to_target.plain_end;
+  }
+  // Beyond what a past's positions leave, the miss is the end's conditioning in the velocity, and
+  // the same arcs ending on the position are the change (where their velocity is rounding).
+  if (fit != ChangeFit::near_miss && std::abs(end->position - pf) > 1e-9 * std::max(1.0, std::abs(pf)) &&
+      may_end_on_target_by_its_velocity(pf, vf, *change, *end) && velocity_change_on_target(s, pf, vf, l, *change, m)) {
+    return ChangeFit::on_target;
+  }
+  return fit;
 }
 
 // Sorted distinct durations of the candidates (near-equal ones merged).

@@ -286,10 +286,17 @@ TEST(OtgClosedForms, RemaindersOfShortMotionsAreFound) {
     BlockedIntervals b;
     ASSERT_TRUE(time_optimal_position({0.0, 28.571999858032434, -1.4031900623439456e-05}, 0.20737244601500185,
                                       28.571999444688732, l, p, b));
-    // The velocity change alone: -J to u, +J to zero.
-    const double a = -1.4031900623439456e-05, J = l.jerk;
-    const double u = -std::sqrt((a * a + 2 * J * (28.571999858032434 - 28.571999444688732)) / 2);
-    EXPECT_NEAR(p.duration(), (a - 2 * u) / J, 1e-12);
+    // The velocity change alone: -J to u, +J to zero. Exact in the velocity it misses by 1.04e-9 m,
+    // so its peak is moved by what those 4 ulps of velocity leave, and it ends on the target.
+    const double a = -1.4031900623439456e-05, J = l.jerk, v = 28.571999858032434;
+    const double u = -std::sqrt((a * a + 2 * J * (v - 28.571999444688732)) / 2);
+    EXPECT_NEAR(p.duration(), (a - 2 * u) / J, 4 * kEps * v / -u);
+    EXPECT_NEAR(p.end().position, 0.20737244601500185, 1e-12);
+    std::vector<double> jerks;
+    for (std::size_t k = 0; k < p.count; ++k) {
+      if (p.segments[k].duration > 0) jerks.push_back(p.segments[k].jerk);
+    }
+    EXPECT_EQ(jerks, (std::vector<double>{-J, J}));
   }
   {
     const DofLimits l{97.46398808458898, -97.46398808458898, 2.0512720448491435, -2.0512720448491435,

@@ -281,6 +281,30 @@ TEST(OtgProperty, SoakProblemsWithShortRemaindersPass) {
   expect_soak_problems_pass({{18, 125780}, {18, 130736}});
 }
 
+// DOFs held to an isolated minimum, 16 days to 22 months into `edge` motions (found by the soak,
+// seeds 127-1214; each failed through session 23). From the state fed back, a DOF on its last arcs
+// at speed (86.6 m/s in seed 568) has no member slower than its minimum until its blocked interval
+// ends, and the DOF that sets the duration finishes about a unit in the last place of the time into
+// the motion later (3.1e-10 s in seed 568). Step 2 takes the time-optimal profile under slightly
+// reduced acceleration limits, whose duration agrees with the synchronized one to rounding; its
+// last arcs, the velocity change exact in the velocity, ended up to 3.4e-8 m off the target, from
+// the velocity's rounding (the end moves 387 s per m/s of velocity there). They now end on the
+// position, their velocity 6e-11 m/s off, and the DOF ends on its target 2.6e-10 s before the
+// synchronized instant (the checker allows 1e-9 of the duration for it).
+TEST(OtgProperty, SoakProblemsWithDofsHeldToIsolatedMinimaAtSpeedPass) {
+  expect_soak_problems_pass({{127, 159089},
+                             {144, 158216},
+                             {520, 98297},
+                             {521, 119597},
+                             {568, 199016},
+                             {769, 5498},
+                             {958, 143861},
+                             {1006, 122630},
+                             {1037, 93359},
+                             {1150, 68057},
+                             {1214, 196937}});
+}
+
 // Found by the soak, seed 34 (both failed before the fixes): (1) problem 87173, a DOF at +vmax
 // with a = 2.3e-4 (1.2e-9 m/s from passing vmax: inside within the tolerance, so not braked)
 // reversing to -vmax over 1.6e-3 m: only members rising 1e-9 beyond vmax fit, the families' ranges
@@ -897,6 +921,41 @@ TEST(OtgProperty, TinyMotionsFromRestAtTheTargetAreReproduced) {
         return failure.empty() ? failure : scenarios::failure_line(in, failure);
       },
       0.003);
+}
+
+// Three states a cycle (0.529 s) apart, 21 s before the end of a 106 s motion (DOF 2 of `OtgGenerator`
+// seed 108 problem 154022 at 100 times its size): +J for 21 s, then -J for 0.84 ms from a peak of
+// 1e-5 m/s² at 16.8 m/s, where the end position moves 1.7e6 m per m/s of end velocity. The velocity
+// change exact in the velocity missed the target by 1.97e-8 m from the middle state (taken, within
+// the accuracy) and by more from the others (left to the families' member on the position), so its
+// minimum was 1.18e-9 s later than the others' and a DOF held to an isolated minimum took a loop.
+// From each state the minimum is now the same tail, the time elapsed apart, ending on the position.
+TEST(OtgProperty, MinimaAlongATailWithASmallPeakAtSpeedAreTheTimeElapsedApart) {
+  const double cycle = 105.78686337629203 / 200;
+  const double states[3][3] = {{340.96812291634092, -13.938925512622848, -0.259740403739391},
+                               {333.55930831077495, -14.074635561071416, -0.25340477938542377},
+                               {326.07959826704001, -14.206994480380301, -0.24706915503145657}};
+  otg::Input in(1);
+  in.target_position[0] = -2.0323952341030074;
+  in.target_velocity[0] = -16.75511161298588;
+  in.max_velocity[0] = 16.75511161298588;
+  in.min_velocity = std::vector<double>{-20.793725624803436};
+  in.max_acceleration[0] = 39.563677208541876;
+  in.min_acceleration = std::vector<double>{-46.80908699994649};
+  in.max_jerk[0] = 0.011978092840187353;
+  double minimum[3];
+  for (int k = 0; k < 3; ++k) {
+    in.current_position[0] = states[k][0];
+    in.current_velocity[0] = states[k][1];
+    in.current_acceleration[0] = states[k][2];
+    otg::Trajectory t(1);
+    ASSERT_FALSE(otg::is_error(otg::calculate(in, t))) << "state " << k;
+    EXPECT_EQ(scenarios::check_trajectory(in, t), "") << "state " << k;
+    EXPECT_NEAR(t.profiles[0].end().position, in.target_position[0], 1e-12) << "state " << k;
+    minimum[k] = t.min_durations[0];
+  }
+  EXPECT_NEAR(minimum[0] - minimum[1], cycle, 1e-12);
+  EXPECT_NEAR(minimum[1] - minimum[2], cycle, 1e-12);
 }
 
 // A state 0.618 s into a 0.624 s phase-synchronized motion of two DOFs on their last arcs (found by
