@@ -105,9 +105,25 @@ bool phase_synchronize(const Input& in, Trajectory& traj, bool& trivial_line) {
     const double c = which == 0 ? dp(i) : which == 1 ? dv(i) : which == 2 ? v0(i) : which == 3 ? a0(i) : vf(i);
     dir[i] = in.enabled[i] ? c / best : 0.0;
   }
+  double position_scale = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (in.enabled[i] && !velocity_interface)
+      position_scale = std::max({position_scale, std::abs(in.current_position[i]), std::abs(in.target_position[i])});
+  }
   // Each vector must be a multiple of dir: x = λ dir. λ = x·dir; residual must vanish to the
   // rounding of the vector's components, or of the positions it is the difference of (a state fed
-  // back cycle after cycle on a line far from the origin drifts off it by eps·|p| per cycle).
+  // back cycle after cycle on a line far from the origin drifts off it by eps·|p| per cycle), plus
+  // that of dir itself, which the other vectors inherit in proportion to λ: a displacement of 7 m
+  // left at 1,100 m, fed back 198 cycles along a 309 s line, has its direction known to 6e-12, so
+  // the velocities (1.6 m/s) lie on it only to 1e-11 m/s, beyond 1e-12 of themselves, and time
+  // synchronization took 22 ms less than the line (`OtgGenerator` seed 109 problem 45661 at 100
+  // times the suite's size).
+  const double dir_scale = which == 0 ? position_scale : 0.0;
+  double dir_rounding = 0.0;  // of dir's components: the direction vector's, over its norm
+  for (std::size_t i = 0; i < n; ++i) {
+    if (in.enabled[i]) dir_rounding = std::max(dir_rounding, std::abs(dir[i]) * best);
+  }
+  dir_rounding = 1e-12 * std::max({1.0, dir_scale, dir_rounding}) / best;
   auto project = [&](auto&& component, double& lambda, double rounding_scale = 0.0) {
     lambda = 0.0;
     double scale = rounding_scale;
@@ -116,18 +132,14 @@ bool phase_synchronize(const Input& in, Trajectory& traj, bool& trivial_line) {
       lambda += component(i) * dir[i];
       scale = std::max(scale, std::abs(component(i)));
     }
+    const double tolerance = 1e-12 * std::max(1.0, scale) + std::abs(lambda) * dir_rounding;
     for (std::size_t i = 0; i < n; ++i) {
       if (!in.enabled[i]) continue;
-      if (std::abs(component(i) - lambda * dir[i]) > 1e-12 * std::max(1.0, scale)) return false;
+      if (std::abs(component(i) - lambda * dir[i]) > tolerance) return false;
     }
     return true;
   };
   double s_dp = 0, s_v0 = 0, s_a0 = 0, s_vf = 0;
-  double position_scale = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (in.enabled[i] && !velocity_interface)
-      position_scale = std::max({position_scale, std::abs(in.current_position[i]), std::abs(in.target_position[i])});
-  }
   if (!project(dp, s_dp, position_scale) || !project(v0, s_v0) || !project(a0, s_a0) || !project(vf, s_vf))
     return false;
   // One DOF moving alone (the others still, to the collinearity tolerance) moves along its own

@@ -264,6 +264,28 @@ TEST(OtgGenerator, TailsWithASmallPeakAtSpeedRecalculatedEveryCycleEndOnTime) {
   EXPECT_NEAR(t.profiles[4].end().position, last_cycle.input.target_position[4], 1e-12);
 }
 
+// A phase-synchronized line of four DOFs from rest to rest over 309 s, 1,100 m out (found by the
+// test above at 100 times its size, seed 109 problem 45661). Recalculated every cycle, 4.6 s
+// before the end the displacement left (7 m) is known only to the positions' rounding, 6e-12 of
+// itself, so the velocities (1.6 m/s) lie on its direction only to 1e-11 m/s, beyond the 1e-12 of
+// themselves that collinearity allowed: time synchronization took 22 ms less than the line. The
+// direction's own rounding now counts for the other vectors.
+TEST(OtgGenerator, LineFarOutRecalculatedEveryCycleStaysTheLine) {
+  const Solved problem = solve_line(
+      R"({"dofs":4,"synchronization":"phase","control_interface":"position","current_position":[-48.402330220721296,577.31162881380465,-990.45945254796823,378.24686124543746],"current_velocity":[-0,0,-0,0],"current_acceleration":[-0,0,-0,0],"target_position":[-555.93006884178737,694.12577412035239,-1126.9149954144848,557.38108734691559],"target_velocity":[-0,0,-0,0],"max_velocity":[16.012838512732685,40.239279388457597,747.20663449560061,950.23386477421889],"max_acceleration":[416.64123834711643,249.6163956739436,861.74454464013422,54.121603851608654],"max_jerk":[61.338408778797891,980.91100025303717,542.39480445417644,16.797960657287113],"min_velocity":[-1.6462484820114023,-57.402819101012575,-478.45189899524144,-446.37064751557779],"min_acceleration":[-924.53860817193322,-312.53453583403075,-158.3008916739424,-52.124782835781986]})");
+  ASSERT_TRUE(problem.ok);
+  ASSERT_TRUE(problem.trajectory.phase_synchronized);
+  EXPECT_EQ(recalculated_every_cycle(problem.input), "");
+
+  // The state at cycle 198 of 200.
+  const Solved late = solve_line(
+      R"({"dofs":4,"synchronization":"phase","control_interface":"position","current_position":[-548.61414556866623,692.4419187184883,-1124.9480127141539,554.79889891853406],"current_velocity":[-1.6462484820114023,0.3789056139292985,-0.44261567045849054,0.58105089703486246],"current_acceleration":[-0,0,-0,0],"target_position":[-555.93006884178737,694.12577412035239,-1126.9149954144848,557.38108734691559],"target_velocity":[0,0,0,0],"max_velocity":[16.012838512732685,40.239279388457597,747.20663449560061,950.23386477421889],"max_acceleration":[416.64123834711643,249.6163956739436,861.74454464013422,54.121603851608654],"max_jerk":[61.338408778797891,980.91100025303717,542.39480445417644,16.797960657287113],"min_velocity":[-1.6462484820114023,-57.402819101012575,-478.45189899524144,-446.37064751557779],"min_acceleration":[-924.53860817193322,-312.53453583403075,-158.3008916739424,-52.124782835781986]})");
+  ASSERT_TRUE(late.ok);
+  EXPECT_TRUE(late.trajectory.phase_synchronized);
+  EXPECT_EQ(scenarios::check_trajectory(late.input, late.trajectory), "");
+  EXPECT_NEAR(late.trajectory.duration, problem.trajectory.duration - 197 * (problem.trajectory.duration / 200), 1e-9);
+}
+
 // Runs the generator from `in`; at cycle `switch_cycle` replaces the target (and/or limits) by
 // `next`'s; checks continuity every cycle and the new trajectory from the switch state.
 std::string run_with_switch(const otg::Input& start, const otg::Input& next, double dt, long long switch_cycle) {
