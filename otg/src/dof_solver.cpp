@@ -1159,6 +1159,125 @@ PeakChain peak_chain(const Step1Context& c, double near, double residual_lo, Pro
   return std::abs(out.end().position - c.pf) <= placed ? PeakChain::member : PeakChain::other;
 }
 
+// A velocity change whose end position is ill-conditioned in its end velocity: a small peak (or
+// acceleration limit) at speed, where the end moves by about |vf|/|peak| per m/s of end velocity
+// (1.6e5 s for a peak of 6.9e-5 m/s² at 22 m/s). A state fed back from such a tail carries a
+// velocity error of some ten units in its last place from its past, and the change exact in the
+// velocity then misses the target by up to the accuracy or beyond it (2.9e-8 m at 1.5 m), while the
+// families' member, the same arcs ending on the target position, sits on their boundary and is found
+// from some states and not from others. Recalculated every cycle, the minimum moved by 1e-9 s from
+// state to state, and a DOF held to its isolated minimum took a loop (`OtgGenerator` seed 108
+// problems 13745 and 154022 at 100 times the suite's size: 201 s and 212 s instead of the 1 s
+// left). The same arcs solved for the position instead end off the target velocity by what the
+// state's velocity carries; where that is a past's rounding (within_past_rounding), the change is on
+// the target. Elsewhere the end is well-conditioned, and the velocity it would need is far beyond.
+//
+// Whether the arcs of `change` (ending at `e`) could end on the target so: the miss over the end's
+// slope in the velocity (about |vf|/|peak| + the duration: a peak moved to end dv higher adds dv/|peak|
+// to the arcs' time, at about vf) within the largest past's rounding (4e-9 of the target velocity).
+// A cheap screen before the search, without a division.
+[[gnu::always_inline]] inline bool may_end_on_target_by_its_velocity(double pf, double vf, const VelocityChange& change,
+                                                                     const State& e) {
+  // A single arc has no peak or plateau to move.
+  if (!(change.t2 > 0.0 || change.t1 > 0.0) || change.peak == 0.0) return false;
+  const double peak = std::abs(change.peak);
+  return std::abs(e.position - pf) * peak <=
+         8e-9 * std::max(1.0, std::abs(vf)) * (std::abs(vf) + peak * change.duration());
+}
+
+// The arcs of `change` with their one free parameter moved so that they end on pf (with zero
+// acceleration): the plateau's length, else the peak. Into `out` where they end on the target with
+// an integrated end velocity within a past's rounding of vf (kept at vf exactly).
+[[gnu::noinline, gnu::cold]] bool velocity_change_on_target(const State& s, double pf, double vf, const DofLimits& l,
+                                                            const VelocityChange& change, Profile& out) {
+  const bool plateau = change.t2 > 0.0;
+  const double j = change.j1, limit = j > 0.0 ? l.amax : l.amin;
+  auto arcs = [&](double x) {
+    VelocityChange c = change;
+    if (plateau) {
+      c.t2 = x;
+    } else {
+      c.peak = x;
+      c.t1 = (x - s.acceleration) / j;
+      c.t3 = x / j;
+    }
+    return c;
+  };
+  auto valid = [&](double x) {
+    return plateau ? x >= 0.0 : (x - s.acceleration) / j >= 0.0 && x / j >= 0.0 && std::abs(x) <= std::abs(limit);
+  };
+  auto residual = [&](double x) { return apply(s, arcs(x)).position - pf; };
+  // Secant steps from the change itself and a point 1e-6 of it away.
+  double x0 = plateau ? change.t2 : change.peak, x1 = x0 * (1.0 + 1e-6);
+  double f0 = residual(x0), f1 = residual(x1);
+  const double target_scale = std::max(1.0, std::abs(pf));
+  for (int it = 0; it < 8 && f1 != 0.0 && f1 != f0; ++it) {
+    const double x2 = x1 - f1 * (x1 - x0) / (f1 - f0);
+    if (!valid(x2) || x2 == x1) break;
+    x0 = x1;
+    f0 = f1;
+    x1 = x2;
+    f1 = residual(x1);
+    if (std::abs(f1) <= 4.0 * kEps * target_scale) break;
+  }
+  if (!valid(x1) || !(std::abs(f1) <= 1e-9 * target_scale)) return false;
+  const VelocityChange c = arcs(x1);
+  Profile m;
+  m.reset(s);
+  if (plateau) {
+    m.push(c.t1, c.j1, arc_to(s, c.j1, c.t1, c.peak));  // as apply(): the plateau holds the limit exactly
+  } else {
+    m.push(c.t1, c.j1);
+  }
+  m.push(c.t2, 0.0);
+  m.push(c.t3, c.j3);
+  const State end = m.end();
+  if (!within_past_rounding(end.velocity - vf, s.velocity, vf, s.acceleration, l) ||
+      !(std::abs(end.acceleration) <= 1e-12 * std::abs(limit))) {
+    return false;
+  }
+  // Validated as integrated; kept ending exactly at the target velocity (as the velocity change is).
+  if (!valid_profile(m, {pf, vf, true}, l)) return false;
+  m.snap_end({end.position, vf, 0.0});
+  out = m;
+  return true;
+}
+
+// A family member whose end misses the target only by what its tail's conditioning makes of the
+// velocity's rounding (above): an ACC0_ACC1 member of a 9 ms motion at 25 m/s whose last plateau,
+// at an acceleration limit of 0.022 m/s², moves the end 1,145 s per m/s, its length solved from
+// the velocity, ended 2.3e-12 m off the target, beyond the 2e-12 its span admits, and the minimum
+// was a member 1.7e-8 s slower (`OtgGenerator` seed 113 problem 288146 at 100 times the suite's
+// size: a phase-synchronized line left, from a state 1 ms in, for that slower member). Its last
+// velocity change (a plateau or a peak, then the last arc) is solved for the position instead.
+[[gnu::noinline, gnu::cold]] bool tail_on_target(const Profile& member, const Target& target, const DofLimits& l,
+                                                 Profile& out) {
+  const std::size_t n = member.count;
+  if (n < 2 || !(std::abs(member.end().position - target.position) <= 1e-8 * std::max(1.0, std::abs(target.position))))
+    return false;
+  const Segment& last = member.segments[n - 1];
+  const Segment& before = member.segments[n - 2];
+  const std::size_t first = n - 2;  // where the last velocity change begins
+  const State& s = first ? member.ends[first - 1] : member.start;
+  VelocityChange change;
+  if (before.jerk == 0.0) {
+    change = {0.0, before.duration, last.duration, -last.jerk, s.acceleration, last.jerk};  // plateau, arc
+  } else if (before.jerk == -last.jerk) {
+    change = {before.duration, 0.0, last.duration, before.jerk, member.ends[first].acceleration, last.jerk};  // peak
+  } else {
+    return false;
+  }
+  Profile tail;
+  if (last.jerk == 0.0 || change.peak == 0.0 ||
+      !velocity_change_on_target(s, target.position, target.velocity, l, change, tail)) {
+    return false;
+  }
+  out = member;
+  out.count = first;
+  for (std::size_t k = 0; k < tail.count; ++k) out.push(tail.segments[k].duration, tail.segments[k].jerk, tail.ends[k]);
+  return valid_profile(out, target, l);
+}
+
 // Records a validated member (built in coordinates mirrored by d, after `prefix`) as a candidate: the
 // profile in original coordinates (the brake prefix, then the member) is assembled only when it is the
 // fastest so far.
@@ -1181,13 +1300,28 @@ void record_candidate(const Prefix& prefix, const Profile& member, double d, con
   if (found.count < Candidates::kMax) found.durations[found.count++] = duration;
 }
 
+// A valid member off the target (in coordinates mirrored by d), recorded with its tail on the target
+// where tail_on_target gives one.
+[[gnu::noinline, gnu::cold]] void record_tail_on_target(const Prefix& prefix, const Profile& member, double d,
+                                                        const Target& mirrored_target, const DofLimits& l,
+                                                        Candidates& found) {
+  Profile on_target;
+  if (tail_on_target(member, mirrored_target, mirrored(l, d), on_target))
+    record_candidate(prefix, on_target, d, l, found);
+}
+
 // Turns a family member built in mirrored coordinates into a candidate when the part after the brake
 // is valid; it is validated where it was built (mirroring negates, which is exact).
 void add_candidate(const Prefix& prefix, const Profile& member, double d, const Target& target, const DofLimits& limits,
                    Candidates& found) {
-  if (!valid_profile(member, {d * target.position, d * target.velocity, target.check_position}, mirrored(limits, d)))
-    return;
-  record_candidate(prefix, member, d, limits, found);
+  const Target mirrored_target{d * target.position, d * target.velocity, target.check_position};
+  bool hit = true;
+  if (!valid_profile(member, mirrored_target, mirrored(limits, d), target.check_position ? &hit : nullptr)) return;
+  if (hit) {
+    record_candidate(prefix, member, d, limits, found);
+  } else {
+    record_tail_on_target(prefix, member, d, mirrored_target, limits, found);
+  }
 }
 
 // Builds the member at x, adds it as a candidate when valid; true when added.
@@ -2030,90 +2164,13 @@ enum class ChangeFit { refused, on_target, near_miss };
   return judge_velocity_change(s, pf, vf, l, to_target.plain, to_target.plain_end, false, m);
 }
 
-// A velocity change whose end position is ill-conditioned in its end velocity: a small peak (or
-// acceleration limit) at speed, where the end moves by about |vf|/|peak| per m/s of end velocity
-// (1.6e5 s for a peak of 6.9e-5 m/s² at 22 m/s). A state fed back from such a tail carries a
-// velocity error of some ten units in its last place from its past, and the change exact in the
-// velocity then misses the target by up to the accuracy or beyond it (2.9e-8 m at 1.5 m), while the
-// families' member, the same arcs ending on the target position, sits on their boundary and is found
-// from some states and not from others. Recalculated every cycle, the minimum moved by 1e-9 s from
-// state to state, and a DOF held to its isolated minimum took a loop (`OtgGenerator` seed 108
-// problems 13745 and 154022 at 100 times the suite's size: 201 s and 212 s instead of the 1 s
-// left). The same arcs solved for the position instead end off the target velocity by what the
-// state's velocity carries; where that is a past's rounding (within_past_rounding), the change is on
-// the target. Elsewhere the end is well-conditioned, and the velocity it would need is far beyond.
-//
-// Whether the arcs of `change` (ending at `e`) could end on the target so: the miss over the end's
-// slope in the velocity (about |vf|/|peak| + the duration: a peak moved to end dv higher adds dv/|peak|
-// to the arcs' time, at about vf) within the largest past's rounding (4e-9 of the target velocity).
-// A cheap screen before the search, without a division.
-[[gnu::always_inline]] inline bool may_end_on_target_by_its_velocity(double pf, double vf, const VelocityChange& change,
-                                                                     const State& e) {
-  // A single arc has no peak or plateau to move.
-  if (!(change.t2 > 0.0 || change.t1 > 0.0) || change.peak == 0.0) return false;
-  const double peak = std::abs(change.peak);
-  return std::abs(e.position - pf) * peak <=
-         8e-9 * std::max(1.0, std::abs(vf)) * (std::abs(vf) + peak * change.duration());
-}
-
-// The arcs of `change` with their one free parameter moved so that they end on pf (with zero
-// acceleration): the plateau's length, else the peak. Into `out` where they end on the target with
-// an integrated end velocity within a past's rounding of vf (kept at vf exactly).
-[[gnu::noinline, gnu::cold]] bool velocity_change_on_target(const State& s, double pf, double vf, const DofLimits& l,
-                                                            const VelocityChange& change, Profile& out) {
-  const bool plateau = change.t2 > 0.0;
-  const double j = change.j1, limit = j > 0.0 ? l.amax : l.amin;
-  auto arcs = [&](double x) {
-    VelocityChange c = change;
-    if (plateau) {
-      c.t2 = x;
-    } else {
-      c.peak = x;
-      c.t1 = (x - s.acceleration) / j;
-      c.t3 = x / j;
-    }
-    return c;
-  };
-  auto valid = [&](double x) {
-    return plateau ? x >= 0.0 : (x - s.acceleration) / j >= 0.0 && x / j >= 0.0 && std::abs(x) <= std::abs(limit);
-  };
-  auto residual = [&](double x) { return apply(s, arcs(x)).position - pf; };
-  // Secant steps from the change itself and a point 1e-6 of it away.
-  double x0 = plateau ? change.t2 : change.peak, x1 = x0 * (1.0 + 1e-6);
-  double f0 = residual(x0), f1 = residual(x1);
-  const double target_scale = std::max(1.0, std::abs(pf));
-  for (int it = 0; it < 8 && f1 != 0.0 && f1 != f0; ++it) {
-    const double x2 = x1 - f1 * (x1 - x0) / (f1 - f0);
-    if (!valid(x2) || x2 == x1) break;
-    x0 = x1;
-    f0 = f1;
-    x1 = x2;
-    f1 = residual(x1);
-    if (std::abs(f1) <= 4.0 * kEps * target_scale) break;
-  }
-  if (!valid(x1) || !(std::abs(f1) <= 1e-9 * target_scale)) return false;
-  const VelocityChange c = arcs(x1);
-  Profile m;
-  m.reset(s);
-  if (plateau) {
-    m.push(c.t1, c.j1, arc_to(s, c.j1, c.t1, c.peak));  // as apply(): the plateau holds the limit exactly
-  } else {
-    m.push(c.t1, c.j1);
-  }
-  m.push(c.t2, 0.0);
-  m.push(c.t3, c.j3);
-  const State end = m.end();
-  if (!within_past_rounding(end.velocity - vf, s.velocity, vf, s.acceleration, l) ||
-      !(std::abs(end.acceleration) <= 1e-12 * std::abs(limit))) {
-    return false;
-  }
-  // Validated as integrated; kept ending exactly at the target velocity (as the velocity change is).
-  if (!valid_profile(m, {pf, vf, true}, l)) return false;
-  m.snap_end({end.position, vf, 0.0});
-  out = m;
-  return true;
-}
-
+// The change snapped by the past's rounding; where that one is refused and the plain rule gives
+// another, the plain change. A velocity difference within the past's rounding is not always
+// rounding: where the jerk is small against the acceleration limit (amax²/J of 3.8e5 m/s against
+// 1.2 m/s), the allowance reaches 1e-9 m/s, and the arc that difference needs still lasts 8 µs.
+// Snapped, the change missed by 1.9e-5 m; the plain one, 2.5 ms long, ended 3.5e-12 m off, and
+// without it the families' next member took 39 s (seed 717: 165 s instead of 2.5 ms). Last, the
+// change's arcs solved for the position (velocity_change_on_target).
 ChangeFit final_velocity_change(const State& s, double pf, double vf, const DofLimits& l,
                                 const ChangeToTarget& to_target, Profile& m) {
   ChangeFit fit = judge_velocity_change(s, pf, vf, l, to_target.past, to_target.past_end, true, m);

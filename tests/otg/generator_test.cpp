@@ -286,6 +286,20 @@ TEST(OtgGenerator, LineFarOutRecalculatedEveryCycleStaysTheLine) {
   EXPECT_NEAR(late.trajectory.duration, problem.trajectory.duration - 197 * (problem.trajectory.duration / 200), 1e-9);
 }
 
+// Two DOFs cruising at their target velocities (21 and 25 m/s) with a correction of micrometres,
+// phase-synchronized over 9 ms (found by the test above at 100 times its size, seed 113 problem
+// 288146). From the state 1 ms in, DOF 1's member continuing the line, whose last plateau at its
+// acceleration limit (0.022 m/s²) moves the end 1,145 s per m/s, ended 2.3e-12 m off its target
+// from the velocity's rounding and was not taken (OtgClosedForms.MemberEndingOffByItsTailsConditioningIsOnTheTarget):
+// the line missed DOF 1's target and time synchronization took 1.7e-8 s longer.
+TEST(OtgGenerator, CorrectionAtSpeedRecalculatedEveryCycleStaysTheLine) {
+  const Solved problem = solve_line(
+      R"({"dofs":2,"synchronization":"phase","control_interface":"position","current_position":[0.48393727121523417,1.7542244019662792],"current_velocity":[21.174845368852303,-25.190036061057114],"current_acceleration":[0,-0],"target_position":[0.67594006432178633,1.5258138894960347],"target_velocity":[21.174845368852303,-25.190036061057114],"max_velocity":[24.473872346197091,42.989696026132599],"max_acceleration":[0.57636070217423074,0.022000602344649109],"max_jerk":[16.969378970938692,18.60870656557557]})");
+  ASSERT_TRUE(problem.ok);
+  EXPECT_TRUE(problem.trajectory.phase_synchronized);
+  EXPECT_EQ(recalculated_every_cycle(problem.input), "");
+}
+
 // Runs the generator from `in`; at cycle `switch_cycle` replaces the target (and/or limits) by
 // `next`'s; checks continuity every cycle and the new trajectory from the switch state.
 std::string run_with_switch(const otg::Input& start, const otg::Input& next, double dt, long long switch_cycle) {

@@ -704,3 +704,26 @@ TEST(OtgClosedForms, FirstArcNextToZeroIsFoundAfterTheUPolishFails) {
   ASSERT_GE(fast.count, 1u);
   EXPECT_GT(fast.segments[0].jerk, 0.0);  // the short first arc up, not the wiggle down first
 }
+
+// A DOF 1 ms into a 9 ms correction at 25 m/s (DOF 1 of `OtgGenerator` seed 113 problem 288146 at
+// 100 times its size, a phase-synchronized line): -J to amin, plateaus at both acceleration limits
+// (0.022 m/s²), -J to zero. Its member, built with the last plateau's length solved from the
+// velocity, ends 2.3e-12 m off the target, where that plateau moves the end 1,145 s per m/s, and
+// beyond the 2e-12 its span admits: the minimum was a member 1.7e-8 s slower, and the line was left.
+// Its last velocity change is now solved for the position: no longer than the search's minimum,
+// and on the target.
+TEST(OtgClosedForms, MemberEndingOffByItsTailsConditioningIsOnTheTarget) {
+  const DofLimits l{42.9896960261326, -42.9896960261326, 0.02200060234464911, -0.02200060234464911, 18.60870656557557};
+  const State s{1.729034362803771, -25.1900453654104, -0.018608706565575575};
+  const double pf = 1.5258138894960347, vf = -25.190036061057114;
+  Profile fast, reference;
+  BlockedIntervals b_fast, b_reference;
+  ASSERT_TRUE(time_optimal_position(s, pf, vf, l, fast, b_fast));
+  ASSERT_TRUE(time_optimal_position_by_search(s, pf, vf, l, reference, b_reference));
+  EXPECT_NEAR(fast.duration(), reference.duration(), 1e-12);
+  EXPECT_NEAR(fast.end().position, pf, 1e-12);
+  EXPECT_EQ(fast.end().velocity, vf);
+  // Its first arc continues the start's (-J down to amin).
+  ASSERT_GT(fast.count, 0u);
+  EXPECT_LT(fast.segments[0].jerk, 0.0);
+}
