@@ -308,8 +308,15 @@ bool phase_synchronize(const Input& in, Trajectory& traj, bool& trivial_line) {
       // their last place after hours of motion) may creep up to 1e-9 of the target, a tenth of the
       // accuracy: 8,151 s into a 17,174 s line, a DOF 48 ulps of 18.9 m/s and 47 of 4.7e-3 m/s² off
       // it creeps 3.2e-9 m at 4.6 m over the 9,023 s left, and time synchronization was 0.011 s faster.
-      const bool rounding_off = dv0 <= 64.0 * kEps * std::abs(in.current_velocity[i]) &&
-                                da0 <= 64.0 * kEps * std::abs(in.current_acceleration[i]);
+      // So is a start off the line by the direction's own rounding (above) times its velocity: two
+      // DOFs cruising at constant velocities, fed back 96 cycles into a 2,431 s line, lie 1.05e-13
+      // m/s (106 units in the last place) off the direction of the displacement left, which their
+      // positions' rounding has turned by 2.4e-14; refused for a creep of 1.3e-10 m, the line gave
+      // way to time synchronization, 1.06 s faster (`OtgGenerator` seed 118 problem 81506 at 100
+      // times the suite's size).
+      const double own_rounding = 64.0 * kEps + dir_rounding;
+      const bool rounding_off = dv0 <= own_rounding * std::abs(in.current_velocity[i]) &&
+                                da0 <= own_rounding * std::abs(in.current_acceleration[i]);
       const double creep = (rounding_off ? 1e-9 : 1e-10) * std::max(1.0, position_scale);
       if (miss_p > creep + 8.0 * kEps * passed + resolved_p) return false;
     }

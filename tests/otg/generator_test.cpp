@@ -300,6 +300,28 @@ TEST(OtgGenerator, CorrectionAtSpeedRecalculatedEveryCycleStaysTheLine) {
   EXPECT_EQ(recalculated_every_cycle(problem.input), "");
 }
 
+// Two DOFs cruising on a phase-synchronized line of 2,431 s (found by the test above at 100 times its
+// size, seed 118 problem 81506). Recalculated every cycle, 96 cycles in, their constant velocities
+// lie 1.05e-13 m/s off the direction of the displacement left, which the positions' rounding has
+// turned by 2.4e-14: 106 units in the last place of DOF 0's velocity, so not a start off the line by
+// its own rounding, and its creep over the 1,276 s left (1.3e-10 m) was refused. Time
+// synchronization was 1.06 s faster. The direction's rounding now counts as the start's own.
+TEST(OtgGenerator, CruiseOnALineRecalculatedEveryCycleStaysTheLine) {
+  const Solved problem = solve_line(
+      R"({"dofs":2,"synchronization":"phase","control_interface":"position","current_position":[-0.098041588390246168,2.8405038567356642],"current_velocity":[18.03355214238729,16.086363329621886],"current_acceleration":[-0,-0],"target_position":[-0.15427646808967346,2.7903409881283032],"target_velocity":[17.943231883240518,16.005795480692914],"max_velocity":[32.220787378081674,25.068306683937042],"max_acceleration":[15.453240634173083,0.039586801697842143],"max_jerk":[0.053816826546835603,0.098434130775845396],"min_velocity":[-10.229431314071993,-3.9732556007302309],"min_acceleration":[-3.1335853019512325,-0.043730494328103268]})");
+  ASSERT_TRUE(problem.ok);
+  ASSERT_TRUE(problem.trajectory.phase_synchronized);
+  EXPECT_EQ(recalculated_every_cycle(problem.input), "");
+
+  const Solved cycle_96 = solve_line(
+      R"({"dofs":2,"synchronization":"phase","control_interface":"position","current_position":[24.00636209486597,24.342213139030399],"current_velocity":[-4.4542020208420325,-3.9732556007302304],"current_acceleration":[-0,-0],"target_position":[-0.15427646808967346,2.7903409881283032],"target_velocity":[17.943231883240518,16.005795480692914],"max_velocity":[32.220787378081674,25.068306683937042],"max_acceleration":[15.453240634173083,0.039586801697842143],"max_jerk":[0.053816826546835603,0.098434130775845396],"min_velocity":[-10.229431314071993,-3.9732556007302309],"min_acceleration":[-3.1335853019512325,-0.043730494328103268]})");
+  ASSERT_TRUE(cycle_96.ok);
+  EXPECT_TRUE(cycle_96.trajectory.phase_synchronized);
+  EXPECT_EQ(scenarios::check_trajectory(cycle_96.input, cycle_96.trajectory), "");
+  EXPECT_NEAR(cycle_96.trajectory.duration, problem.trajectory.duration - 95 * (problem.trajectory.duration / 200),
+              1e-9);
+}
+
 // Runs the generator from `in`; at cycle `switch_cycle` replaces the target (and/or limits) by
 // `next`'s; checks continuity every cycle and the new trajectory from the switch state.
 std::string run_with_switch(const otg::Input& start, const otg::Input& next, double dt, long long switch_cycle) {
