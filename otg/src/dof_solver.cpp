@@ -2182,8 +2182,11 @@ ChangeFit final_velocity_change(const State& s, double pf, double vf, const DofL
     end = &to_target.plain_end;
   }
   // Beyond what a past's positions leave, the miss is the end's conditioning in the velocity, and
-  // the same arcs ending on the position are the change (where their velocity is rounding).
-  if (fit != ChangeFit::near_miss && std::abs(end->position - pf) > 1e-9 * std::max(1.0, std::abs(pf)) &&
+  // the same arcs ending on the position are the change (where their velocity is rounding). Not
+  // beyond 1e-6 of the target: that would take a velocity off by thousands of units in its last
+  // place (and most first calculations' changes miss by far more).
+  const double miss = std::abs(end->position - pf), target_scale = std::max(1.0, std::abs(pf));
+  if (miss > 1e-9 * target_scale && miss <= 1e-6 * target_scale && fit != ChangeFit::near_miss &&
       may_end_on_target_by_its_velocity(pf, vf, *change, *end) && velocity_change_on_target(s, pf, vf, l, *change, m)) {
     return ChangeFit::on_target;
   }
