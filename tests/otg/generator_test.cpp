@@ -239,7 +239,7 @@ TEST(OtgGenerator, DofSlowedDownToItsSlowestMembersFinishesWithTheOthers) {
 // from the velocity's rounding alone, and the families' member ending on the position sits on their
 // boundary: found from some states and not from others, so the minimum moved by 1e-9 s from state to
 // state, and DOFs held to isolated minima, or left without a member, took loops (201 s and 212 s
-// for the 1 s left; 1,220 s for the 6 s left). The change's arcs now end on the position, their
+// for the 1 s left; 1,237 s for the 19 s left). The change's arcs now end on the position, their
 // velocity off by the state's rounding.
 TEST(OtgGenerator, TailsWithASmallPeakAtSpeedRecalculatedEveryCycleEndOnTime) {
   const char* const problems[] = {
