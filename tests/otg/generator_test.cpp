@@ -173,6 +173,14 @@ std::string recalculated_every_cycle(const otg::Input& original) {
   return {};
 }
 
+// The recalculation from the state that recalculated_every_cycle(first.input) reaches at cycle k:
+// valid, and lasting what is left of the first trajectory.
+void expect_remainder_at_cycle(const Solved& first, const Solved& at_cycle, long long k) {
+  EXPECT_EQ(scenarios::check_trajectory(at_cycle.input, at_cycle.trajectory), "");
+  const double dt = cycle_for(first.trajectory.duration, 200);
+  EXPECT_NEAR(at_cycle.trajectory.duration, first.trajectory.duration - static_cast<double>(k - 1) * dt, 1e-9);
+}
+
 TEST(OtgGenerator, RecalculationEveryCycleDoesNotDrift) {
   run_problems(
       "recalculate-every-cycle", 12, problem_count(3000),
@@ -258,10 +266,8 @@ TEST(OtgGenerator, TailsWithASmallPeakAtSpeedRecalculatedEveryCycleEndOnTime) {
   const Solved last_cycle = solve_line(
       R"({"dofs":6,"synchronization":"time","control_interface":"position","current_position":[1.7770191298151754,1.8816979098058964,-0.39467981584488582,2.0379650238949885,23.89357932262492,-34.032387765707362],"current_velocity":[0.0025958963300544628,1.447471491355056e-05,-0.034063493099653119,0.75029799804433595,-22.282461144724525,-1.4030160174667499],"current_acceleration":[0,0,-0.40989849331958517,0,-0.017626582106876898,-0.42942582437392252],"target_position":[1.7876222998873914,1.8947784296363872,-0.72344682395722804,2.6016296408119954,1.516965264179474,-35.650350773853404],"target_velocity":[0.023632444881837786,0.10597106091885342,-0.56164601717757223,0.080710327330080989,-22.29123992288736,-1.7668642432482089],"max_velocity":[0.094801323760167214,0.10597106091885342,2.1971858986852686,0.97311805831975906,22.29123992288736,28.823037573838103],"max_acceleration":[0.060708338077683652,8.8769626110888886,0.33765620844267191,20.4129789007041,11.453879354586595,0.8709817185795472],"max_jerk":[0.14556940871446666,6.9678593633965873,2.3021910850933245,8.3506905082960046,0.017695330349694938,1.3704730831247662],"min_velocity":[-0.038374144629276588,-0.16976411121926588,-0.56164601717757223,-0.19898974397770811,-49.934639611359017,-3.6424855839248669],"min_acceleration":[-0.0077274293699254011,-1.0085768002958708,-0.61720707569567113,-3.8270117607717258,-2.7572834535616857,-0.42942582437392252]})");
   ASSERT_TRUE(first.ok && last_cycle.ok);
-  const otg::Trajectory& t = last_cycle.trajectory;
-  EXPECT_EQ(scenarios::check_trajectory(last_cycle.input, t), "");
-  EXPECT_NEAR(t.duration, first.trajectory.duration - 198 * (first.trajectory.duration / 200), 1e-9);
-  EXPECT_NEAR(t.profiles[4].end().position, last_cycle.input.target_position[4], 1e-12);
+  expect_remainder_at_cycle(first, last_cycle, 199);
+  EXPECT_NEAR(last_cycle.trajectory.profiles[4].end().position, last_cycle.input.target_position[4], 1e-12);
 }
 
 // A phase-synchronized line of four DOFs from rest to rest over 309 s, 1,100 m out (found by the
@@ -282,8 +288,7 @@ TEST(OtgGenerator, LineFarOutRecalculatedEveryCycleStaysTheLine) {
       R"({"dofs":4,"synchronization":"phase","control_interface":"position","current_position":[-548.61414556866623,692.4419187184883,-1124.9480127141539,554.79889891853406],"current_velocity":[-1.6462484820114023,0.3789056139292985,-0.44261567045849054,0.58105089703486246],"current_acceleration":[-0,0,-0,0],"target_position":[-555.93006884178737,694.12577412035239,-1126.9149954144848,557.38108734691559],"target_velocity":[0,0,0,0],"max_velocity":[16.012838512732685,40.239279388457597,747.20663449560061,950.23386477421889],"max_acceleration":[416.64123834711643,249.6163956739436,861.74454464013422,54.121603851608654],"max_jerk":[61.338408778797891,980.91100025303717,542.39480445417644,16.797960657287113],"min_velocity":[-1.6462484820114023,-57.402819101012575,-478.45189899524144,-446.37064751557779],"min_acceleration":[-924.53860817193322,-312.53453583403075,-158.3008916739424,-52.124782835781986]})");
   ASSERT_TRUE(late.ok);
   EXPECT_TRUE(late.trajectory.phase_synchronized);
-  EXPECT_EQ(scenarios::check_trajectory(late.input, late.trajectory), "");
-  EXPECT_NEAR(late.trajectory.duration, problem.trajectory.duration - 197 * (problem.trajectory.duration / 200), 1e-9);
+  expect_remainder_at_cycle(problem, late, 198);
 }
 
 // Two DOFs cruising at their target velocities (21 and 25 m/s) with a correction of micrometres,
@@ -317,9 +322,7 @@ TEST(OtgGenerator, CruiseOnALineRecalculatedEveryCycleStaysTheLine) {
       R"({"dofs":2,"synchronization":"phase","control_interface":"position","current_position":[24.00636209486597,24.342213139030399],"current_velocity":[-4.4542020208420325,-3.9732556007302304],"current_acceleration":[-0,-0],"target_position":[-0.15427646808967346,2.7903409881283032],"target_velocity":[17.943231883240518,16.005795480692914],"max_velocity":[32.220787378081674,25.068306683937042],"max_acceleration":[15.453240634173083,0.039586801697842143],"max_jerk":[0.053816826546835603,0.098434130775845396],"min_velocity":[-10.229431314071993,-3.9732556007302309],"min_acceleration":[-3.1335853019512325,-0.043730494328103268]})");
   ASSERT_TRUE(cycle_96.ok);
   EXPECT_TRUE(cycle_96.trajectory.phase_synchronized);
-  EXPECT_EQ(scenarios::check_trajectory(cycle_96.input, cycle_96.trajectory), "");
-  EXPECT_NEAR(cycle_96.trajectory.duration, problem.trajectory.duration - 95 * (problem.trajectory.duration / 200),
-              1e-9);
+  expect_remainder_at_cycle(problem, cycle_96, 96);
 }
 
 // Runs the generator from `in`; at cycle `switch_cycle` replaces the target (and/or limits) by
