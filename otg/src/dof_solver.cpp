@@ -2616,6 +2616,9 @@ class BlendCursor {
 
 namespace {
 
+void prefer_exact_brake(const State& start, double pf, double vf, const DofLimits& l, Profile& profile,
+                        BlockedIntervals& blocked, bool closed_forms);
+
 bool time_optimal_position(const State& start, double pf, double vf, const DofLimits& l, Profile& profile,
                            BlockedIntervals& blocked, bool closed_forms, BrakeFor brake_for = BrakeFor::velocity) {
   blocked = {};
@@ -2655,7 +2658,34 @@ bool time_optimal_position(const State& start, double pf, double vf, const DofLi
   for (int k = n % 2 == 0 ? 0 : 1; k + 1 < n && blocked.count < blocked.intervals.size(); k += 2) {
     blocked.intervals[blocked.count++] = {durations[k], durations[k + 1]};
   }
+  if (brake_for == BrakeFor::velocity && prefix.count == 0 && (start.velocity > l.vmax || start.velocity < l.vmin))
+    prefer_exact_brake(start, pf, vf, l, profile, blocked, closed_forms);
   return true;
+}
+
+// A state beyond a velocity limit by no more than the tolerance, heading back inside: the last
+// instants of a Variant B brake, which ends exactly on the limit (a state 0.11 µs before the end of
+// a brake back onto -vmax, 2.9e-9 m/s beyond it, generator seed 120 problem 175202 at 100 times its
+// size). Unbraked, its minimum turns back at once and is faster than the brake's continuation, by
+// what the brake's last instants beyond the limit buy (4.8e-13 s), but its acceleration leaves the
+// first trajectory's at once, by the jerk times the brake's rest (6e-6 m/s² at the next cycle).
+// The continuation is kept where it is that little slower: up to four times what the excess could
+// buy over the whole duration (duration × excess / speed, pick_candidate's bound for a member
+// beyond the limits; here 4.4e-13 s, since the turn after the brake is shaped by it as well).
+// Where the unbraked state's profile is far faster (a state on a pass that runs within the
+// tolerance beyond the limit, whose target the limit itself puts out of reach), it stays.
+[[gnu::noinline, gnu::cold]] void prefer_exact_brake(const State& start, double pf, double vf, const DofLimits& l,
+                                                     Profile& profile, BlockedIntervals& blocked, bool closed_forms) {
+  const bool heading_back = start.velocity > l.vmax ? start.acceleration < 0.0 : start.acceleration > 0.0;
+  if (!heading_back || !braked_only_exactly(start, l)) return;
+  const double excess = std::max(start.velocity - l.vmax, l.vmin - start.velocity);
+  const double duration = profile.duration(), speed = std::min(l.vmax, -l.vmin);
+  Profile braked;
+  BlockedIntervals braked_blocked;
+  if (!time_optimal_position(start, pf, vf, l, braked, braked_blocked, closed_forms, BrakeFor::velocity_exact)) return;
+  if (!(braked.duration() <= duration + 4.0 * duration * excess / speed)) return;
+  profile = braked;
+  blocked = braked_blocked;
 }
 
 }  // namespace

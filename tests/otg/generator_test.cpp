@@ -325,6 +325,30 @@ TEST(OtgGenerator, CruiseOnALineRecalculatedEveryCycleStaysTheLine) {
   expect_remainder_at_cycle(problem, cycle_96, 96);
 }
 
+// One DOF at -vmax (-12.6 m/s) with its acceleration pushing beyond it, to be 0.0366 m on at -vmax
+// after 2.9 ms (found by the test above at 100 times its size, seed 120 problem 175202): the Variant
+// B brake (+J for 1.0 ms, back exactly onto -vmax), then -J, +J and a cruise. Fed back 1 ms in, the
+// state is 0.11 µs before the brake's end, 2.9e-9 m/s beyond -vmax (within the tolerance): unbraked,
+// its minimum turned back at once, 4.8e-13 s faster, and its acceleration left the first
+// trajectory's by 6e-6 m/s² at the next cycle. The brake's continuation is now kept.
+TEST(OtgGenerator, BrakeOntoTheVelocityLimitRecalculatedEveryCycleIsContinued) {
+  const Solved problem = solve_line(
+      R"({"dofs":1,"synchronization":"time","control_interface":"position","current_position":[3.0893724695426004],"current_velocity":[-12.596482173610422],"current_acceleration":[-0.027098383825870126],"target_position":[3.0528148364514451],"target_velocity":[-12.596482173610422],"max_velocity":[12.596482173610422],"max_acceleration":[0.16099629358622045],"max_jerk":[54.190907726194631]})");
+  ASSERT_TRUE(problem.ok);
+  EXPECT_EQ(recalculated_every_cycle(problem.input), "");
+
+  const Solved cycle_2 = solve_line(
+      R"({"dofs":1,"synchronization":"time","control_interface":"position","current_position":[3.0767759828516161],"current_velocity":[-12.596482176540384],"current_acceleration":[0.027092523900324503],"target_position":[3.0528148364514451],"target_velocity":[-12.596482173610422],"max_velocity":[12.596482173610422],"max_acceleration":[0.16099629358622045],"max_jerk":[54.190907726194631]})");
+  ASSERT_TRUE(cycle_2.ok);
+  expect_remainder_at_cycle(problem, cycle_2, 2);
+  // The brake's rest first: +J up to -vmax itself.
+  const otg::Profile& rest = cycle_2.trajectory.profiles[0];
+  ASSERT_GE(rest.count, 2U);
+  EXPECT_GT(rest.segments[0].jerk, 0.0);
+  EXPECT_NEAR(rest.segments[0].duration, 1.08e-7, 1e-9);
+  EXPECT_EQ(rest.ends[0].velocity, -12.596482173610422);
+}
+
 // Runs the generator from `in`; at cycle `switch_cycle` replaces the target (and/or limits) by
 // `next`'s; checks continuity every cycle and the new trajectory from the switch state.
 std::string run_with_switch(const otg::Input& start, const otg::Input& next, double dt, long long switch_cycle) {
