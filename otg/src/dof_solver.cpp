@@ -550,16 +550,32 @@ double velocity_excess(const Profile& p, std::size_t first, const DofLimits& l) 
 // at a jerk of 0.02 m/s³ (amin²/J = 3.5e6 m/s) swings through 1.8e6 m/s over hours, and its last
 // arcs carry 1.6e-9 m/s of it, which a recalculation took for a change of 0.6 ms (soak seeds 287
 // and 299).
-double past_velocity_rounding(double v, double vt, double a, const DofLimits& l) {
+//
+// `relative` is that 1e-12, or a snap's tighter share of it (snaps_to_single_arc).
+double past_velocity_rounding(double v, double vt, double a, const DofLimits& l, double relative = 1e-12) {
   const double past = std::max({l.vmax, -l.vmin, l.amax * l.amax / l.jerk, l.amin * l.amin / l.jerk});
   const double scale = std::abs(v) + std::abs(vt) + a * a / l.jerk + past;
   const double target = std::max(1.0, std::abs(vt));
   const double cap = std::max(1e-9 * target, std::min(4.0 * kEps * past, 4e-9 * target));
-  return std::min(1e-12 * scale, cap);
+  return std::min(relative * scale, cap);
 }
 bool within_past_rounding(double difference, double v, double vt, double a, const DofLimits& l) {
   return std::abs(difference) <= past_velocity_rounding(v, vt, a, l);
 }
+
+// What a snap to the single arc takes for a past's rounding where the arc falls short of the target
+// velocity: 256 units in the last place of the velocities the motion can have had (5.7e-14 of them
+// instead of 1e-12), capped as above. There the change the difference really needs goes on with the
+// arc for about difference / (2|a|) and comes back, so at a small acceleration a snap moves the
+// finish instant by far more than rounding: a DOF at -vmax (-37.1 m/s) with 2.4e-6 m/s² inside its
+// limits, target velocity -vmax, dips by 1.5e-10 m/s and returns over 0.30 ms; fed back 0.20 ms in,
+// its difference, 5.5e-11 m/s (1,600 units of its velocity), was within 1e-12 of its velocities and
+// snapped: 0.071 ms for the 0.107 ms left (soak seed 898 problem 110042; seeds 600 and 725 alike).
+// Beyond the target velocity the whole 1e-12 stays: there the change is a reversal (twice
+// sqrt(difference / J), 13 µs for 5e-13 m/s at 0.013 m/s³), and a last arc whose velocity was solved
+// for its position (velocity_change_on_target, up to 1e-12 off) would be left from every state on
+// it (the tiny motions' suite: 14 more of 60,000 with the snap's share on both sides).
+constexpr double kSnapRelative = 256.0 * kEps;
 
 // ---------------------------------------------------------------------------------------------
 // Time-optimal velocity change (seed 7.3), up-normalized limits: from (v, a) with a within limits to
@@ -585,8 +601,10 @@ struct VelocityChange {
                                                        bool past_rounding) {
   const double a2_J = a * a / l.jerk;
   const double difference = vt - natural_velocity(v, a, a2_J);
-  return past_rounding ? within_past_rounding(difference, v, vt, a, l)
-                       : std::abs(difference) <= 1e-14 * (std::abs(v) + std::abs(vt) + a2_J);
+  if (!past_rounding) return std::abs(difference) <= 1e-14 * (std::abs(v) + std::abs(vt) + a2_J);
+  // Short of the target velocity (the arc would have to go on): the snap's own share.
+  const bool short_of_it = difference * a > 0.0;
+  return std::abs(difference) <= past_velocity_rounding(v, vt, a, l, short_of_it ? kSnapRelative : 1e-12);
 }
 
 // The snapped change: the single arc that brings a to zero.

@@ -305,6 +305,17 @@ TEST(OtgProperty, SoakProblemsWithDofsHeldToIsolatedMinimaAtSpeedPass) {
                              {1214, 196937}});
 }
 
+// Velocity-interface dips (found by the soak, seeds 600, 725 and 898; each failed through session
+// 24). A DOF on its velocity limit with a small acceleration, its target velocity on that limit: the
+// time-optimal change dips (by up to 1.5e-10 m/s) and returns, 7.9 µs to 0.30 ms. Fed back along
+// it, the natural velocity (a brought to zero at once) fell short of the target velocity by less than
+// the 1e-12 of the velocities that the snap took for a past's rounding (7.5e-13 to 5.5e-11 m/s), and
+// the single arc was 4.9e-8 s (seed 600) to 37 µs (seed 898) faster. Short of the target velocity, a
+// snap now takes 256 units in the last place of those velocities.
+TEST(OtgProperty, SoakProblemsWithVelocityInterfaceDipsPass) {
+  expect_soak_problems_pass({{600, 5984}, {725, 24908}, {898, 110042}});
+}
+
 // Found by the soak, seed 34 (both failed before the fixes): (1) problem 87173, a DOF at +vmax
 // with a = 2.3e-4 (1.2e-9 m/s from passing vmax: inside within the tolerance, so not braked)
 // reversing to -vmax over 1.6e-3 m: only members rising 1e-9 beyond vmax fit, the families' ranges
