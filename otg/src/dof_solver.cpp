@@ -865,6 +865,7 @@ struct Candidates {
   std::size_t best_prefix = 0;  // segments of `best` before its member (the brake)
   std::array<double, kMax> durations;
   int count = 0;
+  int tails_solved = 0;  // members recorded with their tails solved for the position (tail_on_target)
 
  private:
   UnclearedProfile scratch_storage;
@@ -1324,8 +1325,10 @@ void record_candidate(const Prefix& prefix, const Profile& member, double d, con
                                                         const Target& mirrored_target, const DofLimits& l,
                                                         Candidates& found) {
   Profile on_target;
-  if (tail_on_target(member, mirrored_target, mirrored(l, d), on_target))
+  if (tail_on_target(member, mirrored_target, mirrored(l, d), on_target)) {
     record_candidate(prefix, on_target, d, l, found);
+    ++found.tails_solved;
+  }
 }
 
 // Turns a family member built in mirrored coordinates into a candidate when the part after the brake
@@ -2652,8 +2655,11 @@ bool time_optimal_position(const State& start, double pf, double vf, const DofLi
   if (fit == ChangeFit::near_miss) near_miss.set(found.scratch);
   const int before = found.count;
   if (closed_forms) step1_polynomial(prefix, s, pf, vf, l, change, found);
-  // The safeguarded search (seed appendix A) when the closed forms found nothing.
-  if (found.count == before) step1_candidates(prefix, s, pf, vf, l, found);
+  // The safeguarded search (seed appendix A) when the closed forms found nothing but members with
+  // their tails solved for the position: those end off the target velocity by up to a past's
+  // rounding, where the search may find the exact member, and faster (a tiny motion's tail 5.2e-13
+  // m/s off and 3.4e-10 s slower; from states on it the velocity's error was a difference to reverse).
+  if (found.count - found.tails_solved <= before) step1_candidates(prefix, s, pf, vf, l, found);
   // A near miss is taken only where no member ends on the target. Taken where the exact member was
   // more than twice as slow (a correction of 1e-10 m at a jerk of 1 m/s³ takes milliseconds where
   // a remainder may have microseconds), it was taken from states along exact trajectories, whose

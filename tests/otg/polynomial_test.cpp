@@ -727,3 +727,28 @@ TEST(OtgClosedForms, MemberEndingOffByItsTailsConditioningIsOnTheTarget) {
   ASSERT_GT(fast.count, 0u);
   EXPECT_LT(fast.segments[0].jerk, 0.0);
 }
+
+// A tiny motion (the tiny motions' suite, seed 101 problem 12084): at rest at its target at -5.66 m
+// with a = -0.0028 m/s², J = 0.0127 m/s³, out and back by 1e-4 m in 0.95 s. The closed forms' member
+// missed the target, and its tail solved for the position ended 5.2e-13 m/s off the target velocity
+// (snapped to it), 3.4e-10 s slower than the exact member, which the safeguarded search finds but,
+// with a candidate found, was not run. A state on that last arc took the velocity's error for a
+// difference to reverse. A tail solved for the position no longer stands in for the search.
+TEST(OtgClosedForms, TailSolvedForThePositionDoesNotStandInForTheSearch) {
+  const DofLimits l{0.70992331789094054, -0.70992331789094054, 0.010105221789236308, -0.010105221789236308,
+                    0.012741607344187882};
+  const State s{-5.6560127574476775, 0.0, -0.002761024676506484};
+  const double pf = s.position, vf = 0.0;
+  Profile fast, reference;
+  BlockedIntervals b_fast, b_reference;
+  ASSERT_TRUE(time_optimal_position(s, pf, vf, l, fast, b_fast));
+  ASSERT_TRUE(time_optimal_position_by_search(s, pf, vf, l, reference, b_reference));
+  EXPECT_LE(fast.duration(), reference.duration() + 1e-12);
+  // The last arc as integrated, not as stored (a stored end is snapped onto the target velocity).
+  ASSERT_GE(fast.count, 2u);
+  const State& before_last = fast.ends[fast.count - 2];
+  const double t = fast.segments[fast.count - 1].duration, j = fast.segments[fast.count - 1].jerk;
+  const double end_velocity = before_last.velocity + before_last.acceleration * t + 0.5 * j * t * t;
+  EXPECT_NEAR(end_velocity, vf, 1e-16);
+  EXPECT_NEAR(fast.end().position, pf, 1e-15);
+}
