@@ -71,7 +71,7 @@ bool worth_probing(const Interval& iv, double t, const Profile& fastest, double 
 // limits scaled to the line, so no DOF's limits are broken (the seed's choice of a reference DOF
 // could break them). Returns false when the conditions do not hold, and also, with `trivial_line`
 // set, where time synchronization computes the line: nothing moves, or one DOF moves alone.
-bool phase_synchronize(const Input& in, Trajectory& traj, bool& trivial_line) {
+bool phase_synchronize(const Input& in, Trajectory& traj, double t_sync, bool& trivial_line) {
   const std::size_t n = in.dofs();
   const bool velocity_interface = in.control_interface == ControlInterface::velocity;
   // Direction: the largest of the candidate vectors.
@@ -236,6 +236,27 @@ bool phase_synchronize(const Input& in, Trajectory& traj, bool& trivial_line) {
       if (in.enabled[i]) slowest = std::max(slowest, traj.min_durations[i]);
     }
     if (line_profile.duration() < slowest - 1e-9 * std::max(1.0, slowest)) return false;
+  }
+  // Nor slower than time synchronization where that is the line already: every moving DOF on its
+  // own last arc, ending at the synchronized duration (the states of last arcs that end together are
+  // collinear). The line's coordinate then runs the binding DOF's arc, and the others' to their
+  // times' rounding: 3.1 s before the end of a time-synchronized 310 s motion, fed back every cycle,
+  // the coordinate's natural velocity lay beyond the target velocity, and the line reversed, 1.6e-5 s
+  // slower than both DOFs' own minima (`OtgGenerator` seed 128 problem 102272 at 100 times the suite's
+  // size; seed 105 problem 29882 alike, 4.2e-8 s).
+  if (line_profile.duration() > t_sync + 1e-12 * std::max(1.0, t_sync)) {
+    bool last_arcs = true;
+    for (std::size_t i = 0; i < n && last_arcs; ++i) {
+      if (!in.enabled[i]) continue;
+      const Profile& own = traj.profiles[i];
+      last_arcs = dir[i] == 0.0
+                      ? own.count == 0
+                      : own.count == 1 && std::abs(traj.min_durations[i] - t_sync) <= 1e-9 * std::max(1.0, t_sync);
+    }
+    if (last_arcs) {
+      trivial_line = true;  // time synchronization computes it
+      return false;
+    }
   }
   // Each DOF must land on its own target to the usual accuracy, as a DOF's own profile must (1e-8
   // of its target, plus the rounding of the positions and the span passed): the line's target is
@@ -434,7 +455,7 @@ Result calculate(const Input& in, Trajectory& traj, std::string* reason) {
 
   bool trivial_line = false;
   traj.phase_synchronized = false;
-  if (in.synchronization == Synchronization::phase && phase_synchronize(in, traj, trivial_line)) {
+  if (in.synchronization == Synchronization::phase && phase_synchronize(in, traj, t_sync, trivial_line)) {
     traj.phase_synchronized = true;
     for (std::size_t i = 0; i < n; ++i) {
       if (!in.enabled[i]) {

@@ -349,6 +349,28 @@ TEST(OtgGenerator, BrakeOntoTheVelocityLimitRecalculatedEveryCycleIsContinued) {
   EXPECT_EQ(rest.ends[0].velocity, -12.596482173610422);
 }
 
+// Two DOFs from Variant B starts, time-synchronized over 310 s (phase requested; not collinear at the
+// start), each ending with a last arc (found by the test above at 100 times its size, seed 128
+// problem 102272). Last arcs that end together have collinear states, so from 3.1 s before the end
+// the line was taken; fed back every cycle, its coordinate's natural velocity lay beyond the target
+// velocity (the DOFs' minima 5.1e-12 s apart), and the line reversed: 1.6e-5 s slower than both
+// DOFs' own minima. Time synchronization, which is that line already, is taken.
+TEST(OtgGenerator, LastArcsRecalculatedEveryCycleAreNotTakenForALine) {
+  const Solved problem = solve_line(
+      R"({"dofs":2,"synchronization":"phase","control_interface":"position","current_position":[-0.26762481492396184,5.7220614595502095],"current_velocity":[-92.0995080304593,-15.908313129066872],"current_acceleration":[0.1586971673397901,0.23380058111099225],"target_position":[-5.437709836129712,-1.8947656244708844],"target_velocity":[0,0],"max_velocity":[48.692499535617465,1.9528613970555804],"max_acceleration":[1.3426747242174184,0.34151969285142614],"max_jerk":[0.014996414958002099,0.05261149527424175]})");
+  ASSERT_TRUE(problem.ok);
+  EXPECT_FALSE(problem.trajectory.phase_synchronized);
+  EXPECT_EQ(recalculated_every_cycle(problem.input), "");
+
+  const Solved cycle_199 = solve_line(
+      R"({"dofs":2,"synchronization":"phase","control_interface":"position","current_position":[-5.5120108101190892,-2.1554336143084827],"current_velocity":[0.071955333791625428,0.25243884717331055],"current_acceleration":[-0.046455829429266127,-0.16297966262787872],"target_position":[-5.437709836129712,-1.8947656244708844],"target_velocity":[0,0],"max_velocity":[48.692499535617465,1.9528613970555804],"max_acceleration":[1.3426747242174184,0.34151969285142614],"max_jerk":[0.014996414958002099,0.052611495274241749]})");
+  ASSERT_TRUE(cycle_199.ok);
+  expect_remainder_at_cycle(problem, cycle_199, 199);
+  EXPECT_TRUE(cycle_199.trajectory.phase_synchronized);  // a straight line, as time synchronization gives it
+  EXPECT_NEAR(cycle_199.trajectory.duration,
+              std::max(cycle_199.trajectory.min_durations[0], cycle_199.trajectory.min_durations[1]), 1e-12);
+}
+
 // Runs the generator from `in`; at cycle `switch_cycle` replaces the target (and/or limits) by
 // `next`'s; checks continuity every cycle and the new trajectory from the switch state.
 std::string run_with_switch(const otg::Input& start, const otg::Input& next, double dt, long long switch_cycle) {
