@@ -2700,9 +2700,13 @@ bool time_optimal_position(const State& start, double pf, double vf, const DofLi
 // tolerance beyond the limit, whose target the limit itself puts out of reach), it stays.
 [[gnu::noinline, gnu::cold]] void prefer_exact_brake(const State& start, double pf, double vf, const DofLimits& l,
                                                      Profile& profile, BlockedIntervals& blocked, bool closed_forms) {
-  const bool heading_back = start.velocity > l.vmax ? start.acceleration < 0.0 : start.acceleration > 0.0;
-  if (!heading_back || !braked_only_exactly(start, l)) return;
-  const double excess = std::max(start.velocity - l.vmax, l.vmin - start.velocity);
+  const bool above = start.velocity > l.vmax;
+  const bool heading_back = above ? start.acceleration < 0.0 : start.acceleration > 0.0;
+  const double excess = above ? start.velocity - l.vmax : l.vmin - start.velocity;
+  // Only within the tolerance: beyond it, a state on a Variant B swing (6,950 m/s past vmax, 4.6 days
+  // into a motion, coming back onto vmin) is unbraked only because its swing ends on vmin within
+  // the tolerance, and the exact brake's profile ended 1.3e-7 m off the target.
+  if (!heading_back || !(excess <= limit_tolerance(above ? l.vmax : l.vmin)) || !braked_only_exactly(start, l)) return;
   const double duration = profile.duration(), speed = std::min(l.vmax, -l.vmin);
   Profile braked;
   BlockedIntervals braked_blocked;

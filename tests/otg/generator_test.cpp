@@ -347,6 +347,16 @@ TEST(OtgGenerator, BrakeOntoTheVelocityLimitRecalculatedEveryCycleIsContinued) {
   EXPECT_GT(rest.segments[0].jerk, 0.0);
   EXPECT_NEAR(rest.segments[0].duration, 1.08e-7, 1e-9);
   EXPECT_EQ(rest.ends[0].velocity, -12.596482173610422);
+
+  // Not a state far beyond the limit, on a Variant B swing: DOF 1 at -vmax with +amax at a jerk of
+  // 0.046 m/s³ swings out to 2.5e4 m/s and back onto -vmax over days (found by the test above at 100
+  // times its size, seed 135 problem 40946, with the first version of this rule). Fed back 6,950 m/s
+  // beyond vmax, its brake is a no-op within the tolerance and the exact one is not; taking the
+  // exact brake's profile there left the target by 1.1e-7 m.
+  const Solved swing = solve_line(
+      R"({"dofs":2,"synchronization":"time","control_interface":"position","current_position":[-7.395339021804379,1.0688423486503367],"current_velocity":[12.83377038951624,-93.35039179574474],"current_acceleration":[4.6117505594590735,48.51063765335759],"target_position":[-7.401732859006266,1.048936108875087],"target_velocity":[-12.83377038951624,-93.35039179574474],"max_velocity":[12.83377038951624,93.35039179574474],"max_acceleration":[4.6117505594590735,48.51063765335759],"max_jerk":[0.09162927825146434,0.045893979078824115]})");
+  ASSERT_TRUE(swing.ok);
+  EXPECT_EQ(recalculated_every_cycle(swing.input), "");
 }
 
 // Two DOFs from Variant B starts, time-synchronized over 310 s (phase requested; not collinear at the
