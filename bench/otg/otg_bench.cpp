@@ -3,11 +3,14 @@
 // U(0.1, 12), v_max U(0.1, 12) + |target v|; time synchronization, position interface) at 1, 3
 // and 7 DOF. Each call is timed on its own: counters mean_us and worst_us (and p99_us) over all
 // calls of the run; the problems are drawn once (seed 1) and cycled. BM_CalculatePerProblem: the
-// fastest of three calls per problem (below).
+// fastest of three calls per problem (below). BM_CalculateEveryOption16: the same per problem at
+// 16 DOF (the generator's kMaxDofs) on each family with every option the soak draws, for the
+// bound on a control cycle's recalculation.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <chrono>
+#include <string>
 #include <vector>
 
 #include "reflexplan/otg/calculator.hpp"
@@ -17,13 +20,14 @@ namespace {
 
 using namespace reflexplan;
 
-std::vector<otg::Input> problems(std::size_t dofs, std::size_t count) {
+std::vector<otg::Input> problems(std::size_t dofs, std::size_t count,
+                                 scenarios::Family family = scenarios::Family::ruckig,
+                                 scenarios::RandomOptions options = {}) {
   std::vector<otg::Input> out;
-  scenarios::RandomOptions options;
   options.dofs = dofs;
   for (std::size_t i = 0; i < count; ++i) {
     scenarios::Random r(scenarios::problem_seed(1, i));
-    out.push_back(scenarios::random_problem(scenarios::Family::ruckig, r, options));
+    out.push_back(scenarios::random_problem(family, r, options));
   }
   return out;
 }
@@ -62,10 +66,8 @@ void BM_Calculate(benchmark::State& state) {
 // mostly filtered out), where BM_Calculate's worst and p99 also carry the machine's noise and the
 // cache misses of cycling through 8,192 inputs. Counters: mean_us, p99_us, worst_us of those
 // fastest calls, and worst_problem (the index of the slowest input, for a profiler).
-void BM_CalculatePerProblem(benchmark::State& state) {
-  const auto dofs = static_cast<std::size_t>(state.range(0));
-  const std::vector<otg::Input> inputs = problems(dofs, 8192);
-  otg::Trajectory trajectory(dofs);
+void time_per_problem(benchmark::State& state, const std::vector<otg::Input>& inputs) {
+  otg::Trajectory trajectory(inputs.front().dofs());
   std::vector<double> fastest(inputs.size(), 0.0);
   std::size_t errors = 0;
   for (auto _ : state) {
@@ -96,8 +98,22 @@ void BM_CalculatePerProblem(benchmark::State& state) {
   state.counters["errors"] = static_cast<double>(errors);
 }
 
+void BM_CalculatePerProblem(benchmark::State& state) {
+  time_per_problem(state, problems(static_cast<std::size_t>(state.range(0)), 8192));
+}
+
+// Argument: the family (0 ruckig, 1 book, 2 edge), 16 DOF, RandomOptions::all() (phase and none
+// synchronization, the velocity interface, disabled DOFs, directional limits, Variant B starts,
+// minimum durations), 8,192 problems.
+void BM_CalculateEveryOption16(benchmark::State& state) {
+  const auto family = static_cast<scenarios::Family>(state.range(0));
+  state.SetLabel(std::string(scenarios::to_string(family)));
+  time_per_problem(state, problems(16, 8192, family, scenarios::RandomOptions::all()));
+}
+
 BENCHMARK(BM_Calculate)->Arg(1)->Arg(3)->Arg(7)->MinTime(2.0)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_CalculatePerProblem)->Arg(1)->Arg(3)->Arg(7)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CalculateEveryOption16)->Arg(0)->Arg(1)->Arg(2)->Iterations(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
