@@ -253,7 +253,34 @@ bool phase_synchronize(const Input& in, Trajectory& traj, double t_sync, bool& t
                       ? own.count == 0
                       : own.count == 1 && std::abs(traj.min_durations[i] - t_sync) <= 1e-9 * std::max(1.0, t_sync);
     }
-    if (last_arcs) {
+    // Or every moving DOF, at its own minimum, cruises to the rounding of its position and velocity:
+    // its acceleration moves it off the cruise by less over the motion, so time synchronization is a
+    // straight line to the tolerance collinearity is judged to. A state 1.6e-7 s into a 5.2e-7 s
+    // line of two DOFs cruising at 0.045 and 7.86 m/s, their arcs moving them by 1e-20 m: each DOF's
+    // remainder lasts its displacement over its velocity, but the line's own arcs, set by velocity
+    // differences of some ten units in their last place, ended just beyond its target, where the
+    // only exact member is a loop back, and the line took 250 s (soak seed 1996 problem 14231).
+    bool cruises = !last_arcs;
+    for (std::size_t i = 0; i < n && cruises; ++i) {
+      if (!in.enabled[i]) continue;
+      const Profile& own = traj.profiles[i];
+      if (dir[i] == 0.0) {
+        cruises = own.count == 0;
+        continue;
+      }
+      if (!(std::abs(traj.min_durations[i] - t_sync) <= 1e-12 * std::max(1.0, t_sync))) {
+        cruises = false;
+        continue;
+      }
+      // The acceleration is linear on each segment, so its largest magnitude is at a segment's end.
+      double a_max = std::abs(own.start.acceleration);
+      for (std::size_t k = 0; k < own.count; ++k) a_max = std::max(a_max, std::abs(own.ends[k].acceleration));
+      const double T = own.duration();
+      const double p_scale = std::max({1.0, std::abs(own.start.position), std::abs(in.target_position[i])});
+      const double v_scale = std::max({1.0, std::abs(own.start.velocity), std::abs(in.target_velocity[i])});
+      cruises = 0.5 * a_max * T * T <= 1e-12 * p_scale && a_max * T <= 1e-12 * v_scale;
+    }
+    if (last_arcs || cruises) {
       trivial_line = true;  // time synchronization computes it
       return false;
     }

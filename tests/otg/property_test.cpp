@@ -316,6 +316,16 @@ TEST(OtgProperty, SoakProblemsWithVelocityInterfaceDipsPass) {
   expect_soak_problems_pass({{600, 5984}, {725, 24908}, {898, 110042}});
 }
 
+// A line of cruises (found by the soak, seed 1996; failed through session 25): two DOFs of an
+// `edge` problem cruising at 0.045 and -7.86 m/s, phase-synchronized over 5.2e-7 s, their arcs
+// moving them off the cruise by about 1e-20 m. Fed back 1.6e-7 s in, each DOF's own remainder is
+// its displacement over its velocity, but the line's own arcs, set by velocity differences of some
+// ten units in their last place, ended just beyond the line's target, where the only exact member
+// loops back: 250 s. Time synchronization, a straight line to rounding there, is taken.
+TEST(OtgProperty, SoakProblemWithALineOfCruisesPasses) {
+  expect_soak_problems_pass({{1996, 14231}});
+}
+
 // Found by the soak, seed 34 (both failed before the fixes): (1) problem 87173, a DOF at +vmax
 // with a = 2.3e-4 (1.2e-9 m/s from passing vmax: inside within the tolerance, so not braked)
 // reversing to -vmax over 1.6e-3 m: only members rising 1e-9 beyond vmax fit, the families' ranges
