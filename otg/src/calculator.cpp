@@ -139,8 +139,24 @@ bool phase_synchronize(const Input& in, Trajectory& traj, double t_sync, bool& t
     }
     return true;
   };
+  // The velocities' rounding is that of the velocities the motion passes, not of the current ones
+  // alone: each DOF's first segment integrates from its own state, so a line recalculated every cycle
+  // carries its DOFs' rounding off the line from cycle to cycle, and where the velocity passes zero
+  // that is no rounding of its own value. Its scale: the velocities now and at the target, and what
+  // the acceleration has moved the velocity by (a²/J at least since it was zero). Fed back 73 cycles
+  // into a 2.8 s line of four DOFs through 600 m, reversing at up to 27 m/s, the velocities lay
+  // 1.7e-12 m/s off the line at 0.065 m/s, and time synchronization was 0.11 s faster than the line
+  // (`OtgGenerator` seed 147 problem 177088 at 100 times the suite's size).
+  double velocity_scale = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!in.enabled[i]) continue;
+    const double a = in.current_acceleration[i];
+    velocity_scale = std::max(velocity_scale, std::abs(in.current_velocity[i]) + std::abs(in.target_velocity[i]) +
+                                                  a * a / in.max_jerk[i]);
+  }
   double s_dp = 0, s_v0 = 0, s_a0 = 0, s_vf = 0;
-  if (!project(dp, s_dp, position_scale) || !project(v0, s_v0) || !project(a0, s_a0) || !project(vf, s_vf))
+  if (!project(dp, s_dp, position_scale) || !project(v0, s_v0, velocity_scale) || !project(a0, s_a0) ||
+      !project(vf, s_vf))
     return false;
   // One DOF moving alone (the others still, to the collinearity tolerance) moves along its own
   // axis, and its own time-optimal profile is the line's: time synchronization computes it, so that

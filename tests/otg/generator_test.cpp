@@ -381,6 +381,27 @@ TEST(OtgGenerator, LastArcsRecalculatedEveryCycleAreNotTakenForALine) {
               std::max(cycle_199.trajectory.min_durations[0], cycle_199.trajectory.min_durations[1]), 1e-12);
 }
 
+// A 2.8 s phase-synchronized line of four DOFs at 180-660 m, from rest with collinear accelerations
+// to collinear target velocities, reversing on the way (found by the test above at 100 times its
+// size, seed 147 problem 177088). Fed back every cycle, each DOF's first segment integrates from its
+// own state, so their rounding off the line accumulates from cycle to cycle: at cycle 73, where the
+// velocities pass zero, they lay 1.7e-12 m/s off the line at 0.065 m/s, beyond 1e-12 of themselves,
+// and time synchronization, 0.11 s faster than the line, was taken. The velocities' collinearity is
+// now judged to the rounding of the velocities the motion passes.
+TEST(OtgGenerator, LineThroughZeroVelocityRecalculatedEveryCycleStaysTheLine) {
+  const Solved problem = solve_line(
+      R"({"dofs":4,"synchronization":"phase","control_interface":"position","current_position":[644.87557744503761,-546.71789084917737,-632.95427671075436,229.1872852563763],"current_velocity":[-0,0,-0,0],"current_acceleration":[74.612449142712236,-227.83093351168012,29.47398571484181,-263.53016020172907],"target_position":[629.89357363581018,-500.96997675506884,-638.87258352585786,282.10351987074785],"target_velocity":[5.3077993982028406,-16.20749493790613,2.0967278977888495,-18.747075612698339],"max_velocity":[132.53410330820373,82.498827193719137,756.65185960875363,117.96673801327957],"max_acceleration":[964.8698530196865,278.38770890784519,301.71099253239839,401.09593821351592],"max_jerk":[640.8580888080063,895.13477328189515,264.83789140903491,525.64620326243858]})");
+  ASSERT_TRUE(problem.ok);
+  EXPECT_TRUE(problem.trajectory.phase_synchronized);
+  EXPECT_EQ(recalculated_every_cycle(problem.input), "");
+
+  const Solved cycle_73 = solve_line(
+      R"({"dofs":4,"synchronization":"phase","control_interface":"position","current_position":[657.37795587365963,-584.89420835700719,-628.01549065774782,185.02905391491223],"current_velocity":[0.06501034299858599,-0.19851066817781282,0.025680887612464565,-0.22961565130851724],"current_acceleration":[-74.48266442865831,227.43463272139968,-29.422717155074221,263.07176234881058],"target_position":[629.89357363581018,-500.96997675506884,-638.87258352585786,282.10351987074785],"target_velocity":[5.3077993982028406,-16.20749493790613,2.0967278977888495,-18.747075612698339],"max_velocity":[132.53410330820373,82.498827193719137,756.65185960875363,117.96673801327957],"max_acceleration":[964.8698530196865,278.38770890784519,301.71099253239839,401.09593821351592],"max_jerk":[640.8580888080063,895.13477328189515,264.83789140903491,525.64620326243858]})");
+  ASSERT_TRUE(cycle_73.ok);
+  EXPECT_TRUE(cycle_73.trajectory.phase_synchronized);
+  expect_remainder_at_cycle(problem, cycle_73, 73);
+}
+
 // Runs the generator from `in`; at cycle `switch_cycle` replaces the target (and/or limits) by
 // `next`'s; checks continuity every cycle and the new trajectory from the switch state.
 std::string run_with_switch(const otg::Input& start, const otg::Input& next, double dt, long long switch_cycle) {
