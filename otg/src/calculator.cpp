@@ -151,8 +151,8 @@ bool phase_synchronize(const Input& in, Trajectory& traj, double t_sync, bool& t
   for (std::size_t i = 0; i < n; ++i) {
     if (!in.enabled[i]) continue;
     const double a = in.current_acceleration[i];
-    velocity_scale = std::max(velocity_scale, std::abs(in.current_velocity[i]) + std::abs(in.target_velocity[i]) +
-                                                  a * a / in.max_jerk[i]);
+    velocity_scale = std::max(
+        velocity_scale, std::abs(in.current_velocity[i]) + std::abs(in.target_velocity[i]) + a * a / in.max_jerk[i]);
   }
   double s_dp = 0, s_v0 = 0, s_a0 = 0, s_vf = 0;
   if (!project(dp, s_dp, position_scale) || !project(v0, s_v0, velocity_scale) || !project(a0, s_a0) ||
