@@ -143,10 +143,11 @@ bool phase_synchronize(const Input& in, Trajectory& traj, double t_sync, bool& t
   // alone: each DOF's first segment integrates from its own state, so a line recalculated every cycle
   // carries its DOFs' rounding off the line from cycle to cycle, and where the velocity passes zero
   // that is no rounding of its own value. Its scale: the velocities now and at the target, and what
-  // the acceleration has moved the velocity by (a²/J at least since it was zero). Fed back 73 cycles
-  // into a 2.8 s line of four DOFs through 600 m, reversing at up to 27 m/s, the velocities lay
-  // 1.7e-12 m/s off the line at 0.065 m/s, and time synchronization was 0.11 s faster than the line
-  // (`OtgGenerator` seed 147 problem 177088 at 100 times the suite's size).
+  // the acceleration has moved the velocity by (a²/J, as the snaps count it; at least half of that
+  // since the acceleration was zero). Fed back 73 cycles into a 2.8 s line of four DOFs through
+  // 600 m, reversing on the way, the velocities lay 1.7e-12 m/s off the line at 0.065 m/s, and time
+  // synchronization was 0.11 s faster than the line (`OtgGenerator` seed 147 problem 177088 at 100
+  // times the suite's size).
   double velocity_scale = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     if (!in.enabled[i]) continue;
