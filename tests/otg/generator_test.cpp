@@ -181,6 +181,26 @@ void expect_remainder_at_cycle(const Solved& first, const Solved& at_cycle, long
   EXPECT_NEAR(at_cycle.trajectory.duration, first.trajectory.duration - static_cast<double>(k - 1) * dt, 1e-9);
 }
 
+// A problem (its JSON line) recalculated every cycle, and its state at cycle k (its line)
+// recalculated alone: both solved, phase-synchronized or not as given, the every-cycle run clean,
+// and the cycle's trajectory the first one's remainder. Returns the cycle's.
+Solved expect_recalculated_every_cycle_and_at(const char* problem_line, bool problem_phase, const char* cycle_line,
+                                              long long k, bool cycle_phase) {
+  const Solved problem = solve_line(problem_line);
+  EXPECT_TRUE(problem.ok);
+  EXPECT_EQ(problem.trajectory.phase_synchronized, problem_phase);
+  if (problem.ok) {
+    EXPECT_EQ(recalculated_every_cycle(problem.input), "");
+  }
+  const Solved at_cycle = solve_line(cycle_line);
+  EXPECT_TRUE(at_cycle.ok);
+  EXPECT_EQ(at_cycle.trajectory.phase_synchronized, cycle_phase);
+  if (problem.ok && at_cycle.ok) {
+    expect_remainder_at_cycle(problem, at_cycle, k);
+  }
+  return at_cycle;
+}
+
 TEST(OtgGenerator, RecalculationEveryCycleDoesNotDrift) {
   run_problems(
       "recalculate-every-cycle", 12, problem_count(3000),
@@ -277,18 +297,11 @@ TEST(OtgGenerator, TailsWithASmallPeakAtSpeedRecalculatedEveryCycleEndOnTime) {
 // themselves that collinearity allowed: time synchronization took 22 ms less than the line. The
 // direction's own rounding now counts for the other vectors.
 TEST(OtgGenerator, LineFarOutRecalculatedEveryCycleStaysTheLine) {
-  const Solved problem = solve_line(
-      R"({"dofs":4,"synchronization":"phase","control_interface":"position","current_position":[-48.402330220721296,577.31162881380465,-990.45945254796823,378.24686124543746],"current_velocity":[-0,0,-0,0],"current_acceleration":[-0,0,-0,0],"target_position":[-555.93006884178737,694.12577412035239,-1126.9149954144848,557.38108734691559],"target_velocity":[-0,0,-0,0],"max_velocity":[16.012838512732685,40.239279388457597,747.20663449560061,950.23386477421889],"max_acceleration":[416.64123834711643,249.6163956739436,861.74454464013422,54.121603851608654],"max_jerk":[61.338408778797891,980.91100025303717,542.39480445417644,16.797960657287113],"min_velocity":[-1.6462484820114023,-57.402819101012575,-478.45189899524144,-446.37064751557779],"min_acceleration":[-924.53860817193322,-312.53453583403075,-158.3008916739424,-52.124782835781986]})");
-  ASSERT_TRUE(problem.ok);
-  ASSERT_TRUE(problem.trajectory.phase_synchronized);
-  EXPECT_EQ(recalculated_every_cycle(problem.input), "");
-
-  // The state at cycle 198 of 200.
-  const Solved late = solve_line(
-      R"({"dofs":4,"synchronization":"phase","control_interface":"position","current_position":[-548.61414556866623,692.4419187184883,-1124.9480127141539,554.79889891853406],"current_velocity":[-1.6462484820114023,0.3789056139292985,-0.44261567045849054,0.58105089703486246],"current_acceleration":[-0,0,-0,0],"target_position":[-555.93006884178737,694.12577412035239,-1126.9149954144848,557.38108734691559],"target_velocity":[0,0,0,0],"max_velocity":[16.012838512732685,40.239279388457597,747.20663449560061,950.23386477421889],"max_acceleration":[416.64123834711643,249.6163956739436,861.74454464013422,54.121603851608654],"max_jerk":[61.338408778797891,980.91100025303717,542.39480445417644,16.797960657287113],"min_velocity":[-1.6462484820114023,-57.402819101012575,-478.45189899524144,-446.37064751557779],"min_acceleration":[-924.53860817193322,-312.53453583403075,-158.3008916739424,-52.124782835781986]})");
-  ASSERT_TRUE(late.ok);
-  EXPECT_TRUE(late.trajectory.phase_synchronized);
-  expect_remainder_at_cycle(problem, late, 198);
+  const char* problem =
+      R"({"dofs":4,"synchronization":"phase","control_interface":"position","current_position":[-48.402330220721296,577.31162881380465,-990.45945254796823,378.24686124543746],"current_velocity":[-0,0,-0,0],"current_acceleration":[-0,0,-0,0],"target_position":[-555.93006884178737,694.12577412035239,-1126.9149954144848,557.38108734691559],"target_velocity":[-0,0,-0,0],"max_velocity":[16.012838512732685,40.239279388457597,747.20663449560061,950.23386477421889],"max_acceleration":[416.64123834711643,249.6163956739436,861.74454464013422,54.121603851608654],"max_jerk":[61.338408778797891,980.91100025303717,542.39480445417644,16.797960657287113],"min_velocity":[-1.6462484820114023,-57.402819101012575,-478.45189899524144,-446.37064751557779],"min_acceleration":[-924.53860817193322,-312.53453583403075,-158.3008916739424,-52.124782835781986]})";
+  const char* cycle_198 =
+      R"({"dofs":4,"synchronization":"phase","control_interface":"position","current_position":[-548.61414556866623,692.4419187184883,-1124.9480127141539,554.79889891853406],"current_velocity":[-1.6462484820114023,0.3789056139292985,-0.44261567045849054,0.58105089703486246],"current_acceleration":[-0,0,-0,0],"target_position":[-555.93006884178737,694.12577412035239,-1126.9149954144848,557.38108734691559],"target_velocity":[0,0,0,0],"max_velocity":[16.012838512732685,40.239279388457597,747.20663449560061,950.23386477421889],"max_acceleration":[416.64123834711643,249.6163956739436,861.74454464013422,54.121603851608654],"max_jerk":[61.338408778797891,980.91100025303717,542.39480445417644,16.797960657287113],"min_velocity":[-1.6462484820114023,-57.402819101012575,-478.45189899524144,-446.37064751557779],"min_acceleration":[-924.53860817193322,-312.53453583403075,-158.3008916739424,-52.124782835781986]})";
+  expect_recalculated_every_cycle_and_at(problem, true, cycle_198, 198, true);
 }
 
 // Two DOFs cruising at their target velocities (21 and 25 m/s) with a correction of micrometres,
@@ -312,17 +325,11 @@ TEST(OtgGenerator, CorrectionAtSpeedRecalculatedEveryCycleStaysTheLine) {
 // its own rounding, and its creep over the 1,276 s left (1.3e-10 m) was refused. Time
 // synchronization was 1.06 s faster. The direction's rounding now counts as the start's own.
 TEST(OtgGenerator, CruiseOnALineRecalculatedEveryCycleStaysTheLine) {
-  const Solved problem = solve_line(
-      R"({"dofs":2,"synchronization":"phase","control_interface":"position","current_position":[-0.098041588390246168,2.8405038567356642],"current_velocity":[18.03355214238729,16.086363329621886],"current_acceleration":[-0,-0],"target_position":[-0.15427646808967346,2.7903409881283032],"target_velocity":[17.943231883240518,16.005795480692914],"max_velocity":[32.220787378081674,25.068306683937042],"max_acceleration":[15.453240634173083,0.039586801697842143],"max_jerk":[0.053816826546835603,0.098434130775845396],"min_velocity":[-10.229431314071993,-3.9732556007302309],"min_acceleration":[-3.1335853019512325,-0.043730494328103268]})");
-  ASSERT_TRUE(problem.ok);
-  ASSERT_TRUE(problem.trajectory.phase_synchronized);
-  EXPECT_EQ(recalculated_every_cycle(problem.input), "");
-
-  const Solved cycle_96 = solve_line(
-      R"({"dofs":2,"synchronization":"phase","control_interface":"position","current_position":[24.00636209486597,24.342213139030399],"current_velocity":[-4.4542020208420325,-3.9732556007302304],"current_acceleration":[-0,-0],"target_position":[-0.15427646808967346,2.7903409881283032],"target_velocity":[17.943231883240518,16.005795480692914],"max_velocity":[32.220787378081674,25.068306683937042],"max_acceleration":[15.453240634173083,0.039586801697842143],"max_jerk":[0.053816826546835603,0.098434130775845396],"min_velocity":[-10.229431314071993,-3.9732556007302309],"min_acceleration":[-3.1335853019512325,-0.043730494328103268]})");
-  ASSERT_TRUE(cycle_96.ok);
-  EXPECT_TRUE(cycle_96.trajectory.phase_synchronized);
-  expect_remainder_at_cycle(problem, cycle_96, 96);
+  const char* problem =
+      R"({"dofs":2,"synchronization":"phase","control_interface":"position","current_position":[-0.098041588390246168,2.8405038567356642],"current_velocity":[18.03355214238729,16.086363329621886],"current_acceleration":[-0,-0],"target_position":[-0.15427646808967346,2.7903409881283032],"target_velocity":[17.943231883240518,16.005795480692914],"max_velocity":[32.220787378081674,25.068306683937042],"max_acceleration":[15.453240634173083,0.039586801697842143],"max_jerk":[0.053816826546835603,0.098434130775845396],"min_velocity":[-10.229431314071993,-3.9732556007302309],"min_acceleration":[-3.1335853019512325,-0.043730494328103268]})";
+  const char* cycle_96 =
+      R"({"dofs":2,"synchronization":"phase","control_interface":"position","current_position":[24.00636209486597,24.342213139030399],"current_velocity":[-4.4542020208420325,-3.9732556007302304],"current_acceleration":[-0,-0],"target_position":[-0.15427646808967346,2.7903409881283032],"target_velocity":[17.943231883240518,16.005795480692914],"max_velocity":[32.220787378081674,25.068306683937042],"max_acceleration":[15.453240634173083,0.039586801697842143],"max_jerk":[0.053816826546835603,0.098434130775845396],"min_velocity":[-10.229431314071993,-3.9732556007302309],"min_acceleration":[-3.1335853019512325,-0.043730494328103268]})";
+  expect_recalculated_every_cycle_and_at(problem, true, cycle_96, 96, true);
 }
 
 // One DOF at -vmax (-12.6 m/s) with its acceleration pushing beyond it, to be 0.0366 m on at -vmax
@@ -366,19 +373,14 @@ TEST(OtgGenerator, BrakeOntoTheVelocityLimitRecalculatedEveryCycleIsContinued) {
 // velocity (the DOFs' minima 5.1e-12 s apart), and the line reversed: 1.6e-5 s slower than both
 // DOFs' own minima. Time synchronization, which is that line already, is taken.
 TEST(OtgGenerator, LastArcsRecalculatedEveryCycleAreNotTakenForALine) {
-  const Solved problem = solve_line(
-      R"({"dofs":2,"synchronization":"phase","control_interface":"position","current_position":[-0.26762481492396184,5.7220614595502095],"current_velocity":[-92.0995080304593,-15.908313129066872],"current_acceleration":[0.1586971673397901,0.23380058111099225],"target_position":[-5.437709836129712,-1.8947656244708844],"target_velocity":[0,0],"max_velocity":[48.692499535617465,1.9528613970555804],"max_acceleration":[1.3426747242174184,0.34151969285142614],"max_jerk":[0.014996414958002099,0.05261149527424175]})");
-  ASSERT_TRUE(problem.ok);
-  EXPECT_FALSE(problem.trajectory.phase_synchronized);
-  EXPECT_EQ(recalculated_every_cycle(problem.input), "");
-
-  const Solved cycle_199 = solve_line(
-      R"({"dofs":2,"synchronization":"phase","control_interface":"position","current_position":[-5.5120108101190892,-2.1554336143084827],"current_velocity":[0.071955333791625428,0.25243884717331055],"current_acceleration":[-0.046455829429266127,-0.16297966262787872],"target_position":[-5.437709836129712,-1.8947656244708844],"target_velocity":[0,0],"max_velocity":[48.692499535617465,1.9528613970555804],"max_acceleration":[1.3426747242174184,0.34151969285142614],"max_jerk":[0.014996414958002099,0.052611495274241749]})");
-  ASSERT_TRUE(cycle_199.ok);
-  expect_remainder_at_cycle(problem, cycle_199, 199);
-  EXPECT_TRUE(cycle_199.trajectory.phase_synchronized);  // a straight line, as time synchronization gives it
-  EXPECT_NEAR(cycle_199.trajectory.duration,
-              std::max(cycle_199.trajectory.min_durations[0], cycle_199.trajectory.min_durations[1]), 1e-12);
+  const char* problem =
+      R"({"dofs":2,"synchronization":"phase","control_interface":"position","current_position":[-0.26762481492396184,5.7220614595502095],"current_velocity":[-92.0995080304593,-15.908313129066872],"current_acceleration":[0.1586971673397901,0.23380058111099225],"target_position":[-5.437709836129712,-1.8947656244708844],"target_velocity":[0,0],"max_velocity":[48.692499535617465,1.9528613970555804],"max_acceleration":[1.3426747242174184,0.34151969285142614],"max_jerk":[0.014996414958002099,0.05261149527424175]})";
+  const char* cycle_199 =
+      R"({"dofs":2,"synchronization":"phase","control_interface":"position","current_position":[-5.5120108101190892,-2.1554336143084827],"current_velocity":[0.071955333791625428,0.25243884717331055],"current_acceleration":[-0.046455829429266127,-0.16297966262787872],"target_position":[-5.437709836129712,-1.8947656244708844],"target_velocity":[0,0],"max_velocity":[48.692499535617465,1.9528613970555804],"max_acceleration":[1.3426747242174184,0.34151969285142614],"max_jerk":[0.014996414958002099,0.052611495274241749]})";
+  // at cycle 199 a straight line, as time synchronization gives it
+  const Solved at_199 = expect_recalculated_every_cycle_and_at(problem, false, cycle_199, 199, true);
+  EXPECT_NEAR(at_199.trajectory.duration,
+              std::max(at_199.trajectory.min_durations[0], at_199.trajectory.min_durations[1]), 1e-12);
 }
 
 // A 2.8 s phase-synchronized line of four DOFs at 180-660 m, from rest with collinear accelerations
@@ -389,17 +391,11 @@ TEST(OtgGenerator, LastArcsRecalculatedEveryCycleAreNotTakenForALine) {
 // and time synchronization, 0.11 s faster than the line, was taken. The velocities' collinearity is
 // now judged to the rounding of the velocities the motion passes.
 TEST(OtgGenerator, LineThroughZeroVelocityRecalculatedEveryCycleStaysTheLine) {
-  const Solved problem = solve_line(
-      R"({"dofs":4,"synchronization":"phase","control_interface":"position","current_position":[644.87557744503761,-546.71789084917737,-632.95427671075436,229.1872852563763],"current_velocity":[-0,0,-0,0],"current_acceleration":[74.612449142712236,-227.83093351168012,29.47398571484181,-263.53016020172907],"target_position":[629.89357363581018,-500.96997675506884,-638.87258352585786,282.10351987074785],"target_velocity":[5.3077993982028406,-16.20749493790613,2.0967278977888495,-18.747075612698339],"max_velocity":[132.53410330820373,82.498827193719137,756.65185960875363,117.96673801327957],"max_acceleration":[964.8698530196865,278.38770890784519,301.71099253239839,401.09593821351592],"max_jerk":[640.8580888080063,895.13477328189515,264.83789140903491,525.64620326243858]})");
-  ASSERT_TRUE(problem.ok);
-  EXPECT_TRUE(problem.trajectory.phase_synchronized);
-  EXPECT_EQ(recalculated_every_cycle(problem.input), "");
-
-  const Solved cycle_73 = solve_line(
-      R"({"dofs":4,"synchronization":"phase","control_interface":"position","current_position":[657.37795587365963,-584.89420835700719,-628.01549065774782,185.02905391491223],"current_velocity":[0.06501034299858599,-0.19851066817781282,0.025680887612464565,-0.22961565130851724],"current_acceleration":[-74.48266442865831,227.43463272139968,-29.422717155074221,263.07176234881058],"target_position":[629.89357363581018,-500.96997675506884,-638.87258352585786,282.10351987074785],"target_velocity":[5.3077993982028406,-16.20749493790613,2.0967278977888495,-18.747075612698339],"max_velocity":[132.53410330820373,82.498827193719137,756.65185960875363,117.96673801327957],"max_acceleration":[964.8698530196865,278.38770890784519,301.71099253239839,401.09593821351592],"max_jerk":[640.8580888080063,895.13477328189515,264.83789140903491,525.64620326243858]})");
-  ASSERT_TRUE(cycle_73.ok);
-  EXPECT_TRUE(cycle_73.trajectory.phase_synchronized);
-  expect_remainder_at_cycle(problem, cycle_73, 73);
+  const char* problem =
+      R"({"dofs":4,"synchronization":"phase","control_interface":"position","current_position":[644.87557744503761,-546.71789084917737,-632.95427671075436,229.1872852563763],"current_velocity":[-0,0,-0,0],"current_acceleration":[74.612449142712236,-227.83093351168012,29.47398571484181,-263.53016020172907],"target_position":[629.89357363581018,-500.96997675506884,-638.87258352585786,282.10351987074785],"target_velocity":[5.3077993982028406,-16.20749493790613,2.0967278977888495,-18.747075612698339],"max_velocity":[132.53410330820373,82.498827193719137,756.65185960875363,117.96673801327957],"max_acceleration":[964.8698530196865,278.38770890784519,301.71099253239839,401.09593821351592],"max_jerk":[640.8580888080063,895.13477328189515,264.83789140903491,525.64620326243858]})";
+  const char* cycle_73 =
+      R"({"dofs":4,"synchronization":"phase","control_interface":"position","current_position":[657.37795587365963,-584.89420835700719,-628.01549065774782,185.02905391491223],"current_velocity":[0.06501034299858599,-0.19851066817781282,0.025680887612464565,-0.22961565130851724],"current_acceleration":[-74.48266442865831,227.43463272139968,-29.422717155074221,263.07176234881058],"target_position":[629.89357363581018,-500.96997675506884,-638.87258352585786,282.10351987074785],"target_velocity":[5.3077993982028406,-16.20749493790613,2.0967278977888495,-18.747075612698339],"max_velocity":[132.53410330820373,82.498827193719137,756.65185960875363,117.96673801327957],"max_acceleration":[964.8698530196865,278.38770890784519,301.71099253239839,401.09593821351592],"max_jerk":[640.8580888080063,895.13477328189515,264.83789140903491,525.64620326243858]})";
+  expect_recalculated_every_cycle_and_at(problem, true, cycle_73, 73, true);
 }
 
 // Runs the generator from `in`; at cycle `switch_cycle` replaces the target (and/or limits) by
