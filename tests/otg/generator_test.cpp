@@ -192,7 +192,7 @@ Solved expect_recalculated_every_cycle_and_at(const char* problem_line, bool pro
   if (problem.ok) {
     EXPECT_EQ(recalculated_every_cycle(problem.input), "");
   }
-  const Solved at_cycle = solve_line(cycle_line);
+  Solved at_cycle = solve_line(cycle_line);
   EXPECT_TRUE(at_cycle.ok);
   EXPECT_EQ(at_cycle.trajectory.phase_synchronized, cycle_phase);
   if (problem.ok && at_cycle.ok) {
