@@ -42,6 +42,12 @@ bool safe_state(double v, double a, const DofLimits& l, bool velocity_interface)
   return v <= l.vmax + vt && v >= l.vmin - vt && v_zero <= l.vmax + vt && v_zero >= l.vmin - vt;
 }
 
+// A DOF whose own minimum is the synchronized duration T to rounding keeps its time-optimal profile
+// (no Step 2 for it).
+bool at_own_minimum(const Trajectory& traj, std::size_t i, double T) {
+  return std::abs(traj.min_durations[i] - T) <= 1e-12 * std::max(1.0, T);
+}
+
 // Whether a duration `t` strictly inside the blocked interval `iv` of a DOF whose time-optimal
 // profile `fastest` goes to `target_position` may still be reachable, so that a direct Step 2
 // attempt decides (a valid profile of the duration proves it is not blocked):
@@ -148,6 +154,8 @@ bool phase_synchronize(const Input& in, Trajectory& traj, double t_sync, bool& t
   // 600 m, reversing on the way, the velocities lay 1.7e-12 m/s off the line at 0.065 m/s, and time
   // synchronization was 0.11 s faster than the line (`OtgGenerator` seed 147 problem 177088 at 100
   // times the suite's size).
+  double s_dp = 0, s_v0 = 0, s_a0 = 0, s_vf = 0;
+  if (!project(dp, s_dp, position_scale)) return false;
   double velocity_scale = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     if (!in.enabled[i]) continue;
@@ -155,10 +163,7 @@ bool phase_synchronize(const Input& in, Trajectory& traj, double t_sync, bool& t
     velocity_scale = std::max(
         velocity_scale, std::abs(in.current_velocity[i]) + std::abs(in.target_velocity[i]) + a * a / in.max_jerk[i]);
   }
-  double s_dp = 0, s_v0 = 0, s_a0 = 0, s_vf = 0;
-  if (!project(dp, s_dp, position_scale) || !project(v0, s_v0, velocity_scale) || !project(a0, s_a0) ||
-      !project(vf, s_vf))
-    return false;
+  if (!project(v0, s_v0, velocity_scale) || !project(a0, s_a0) || !project(vf, s_vf)) return false;
   // One DOF moving alone (the others still, to the collinearity tolerance) moves along its own
   // axis, and its own time-optimal profile is the line's: time synchronization computes it, so that
   // phase and time synchronization agree for one DOF. (A line solved from position 0 to the
@@ -262,14 +267,18 @@ bool phase_synchronize(const Input& in, Trajectory& traj, double t_sync, bool& t
   // slower than both DOFs' own minima (`OtgGenerator` seed 128 problem 102272 at 100 times the suite's
   // size; seed 105 problem 29882 alike, 4.2e-8 s).
   if (line_profile.duration() > t_sync + 1e-12 * std::max(1.0, t_sync)) {
-    bool last_arcs = true;
-    for (std::size_t i = 0; i < n && last_arcs; ++i) {
-      if (!in.enabled[i]) continue;
-      const Profile& own = traj.profiles[i];
-      last_arcs = dir[i] == 0.0
-                      ? own.count == 0
-                      : own.count == 1 && std::abs(traj.min_durations[i] - t_sync) <= 1e-9 * std::max(1.0, t_sync);
-    }
+    // Whether every enabled DOF is still (dir 0, its own profile empty) or moving as `moves` says.
+    auto every_dof = [&](auto&& moves) {
+      for (std::size_t i = 0; i < n; ++i) {
+        if (!in.enabled[i]) continue;
+        const Profile& own = traj.profiles[i];
+        if (!(dir[i] == 0.0 ? own.count == 0 : moves(i, own))) return false;
+      }
+      return true;
+    };
+    const bool last_arcs = every_dof([&](std::size_t i, const Profile& own) {
+      return own.count == 1 && std::abs(traj.min_durations[i] - t_sync) <= 1e-9 * std::max(1.0, t_sync);
+    });
     // Or every moving DOF, at its own minimum, cruises to the rounding of its position and velocity:
     // its acceleration moves it off the cruise by less over the motion, so time synchronization is a
     // straight line to the tolerance collinearity is judged to. A state 1.6e-7 s into a 5.2e-7 s
@@ -277,26 +286,16 @@ bool phase_synchronize(const Input& in, Trajectory& traj, double t_sync, bool& t
     // remainder lasts its displacement over its velocity, but the line's own arcs, set by velocity
     // differences of some ten units in their last place, ended just beyond its target, where the
     // only exact member is a loop back, and the line took 250 s (soak seed 1996 problem 14231).
-    bool cruises = !last_arcs;
-    for (std::size_t i = 0; i < n && cruises; ++i) {
-      if (!in.enabled[i]) continue;
-      const Profile& own = traj.profiles[i];
-      if (dir[i] == 0.0) {
-        cruises = own.count == 0;
-        continue;
-      }
-      if (!(std::abs(traj.min_durations[i] - t_sync) <= 1e-12 * std::max(1.0, t_sync))) {
-        cruises = false;
-        continue;
-      }
+    const bool cruises = !last_arcs && every_dof([&](std::size_t i, const Profile& own) {
+      if (!at_own_minimum(traj, i, t_sync)) return false;
       // The acceleration is linear on each segment, so its largest magnitude is at a segment's end.
       double a_max = std::abs(own.start.acceleration);
       for (std::size_t k = 0; k < own.count; ++k) a_max = std::max(a_max, std::abs(own.ends[k].acceleration));
       const double T = own.duration();
       const double p_scale = std::max({1.0, std::abs(own.start.position), std::abs(in.target_position[i])});
       const double v_scale = std::max({1.0, std::abs(own.start.velocity), std::abs(in.target_velocity[i])});
-      cruises = 0.5 * a_max * T * T <= 1e-12 * p_scale && a_max * T <= 1e-12 * v_scale;
-    }
+      return 0.5 * a_max * T * T <= 1e-12 * p_scale && a_max * T <= 1e-12 * v_scale;
+    });
     if (last_arcs || cruises) {
       trivial_line = true;  // time synchronization computes it
       return false;
@@ -468,10 +467,6 @@ Result calculate(const Input& in, Trajectory& traj, std::string* reason) {
     Profile probe;
     return step2(i, T, probe);
   };
-  // A DOF whose own minimum is the synchronized duration to rounding keeps its time-optimal profile.
-  auto at_own_minimum = [&](std::size_t i, double T) {
-    return std::abs(traj.min_durations[i] - T) <= 1e-12 * std::max(1.0, T);
-  };
   for (bool moved = true; moved;) {
     moved = false;
     for (std::size_t i = 0; i < n; ++i) {
@@ -485,7 +480,7 @@ Result calculate(const Input& in, Trajectory& traj, std::string* reason) {
         // probed, and left for the interval's end only where Step 2 fails.
         const bool within_rounding = !b.blocks(t_sync);
         // traj.profiles[i] is still the time-optimal profile (Step 2 has not run yet).
-        if (within_rounding && (at_own_minimum(i, t_sync) || step2_reaches(i, t_sync))) continue;
+        if (within_rounding && (at_own_minimum(traj, i, t_sync) || step2_reaches(i, t_sync))) continue;
         if (!within_rounding && !velocity_interface &&
             worth_probing(iv, t_sync, traj.profiles[i], in.target_position[i]) && step2_reaches(i, t_sync)) {
           b.intervals[k].begin = t_sync;  // reported as known: blocked, if at all, only after t_sync
@@ -526,7 +521,7 @@ Result calculate(const Input& in, Trajectory& traj, std::string* reason) {
       hold_acceleration(state_of(in, i), t_sync, traj.profiles[i]);
       continue;
     }
-    if (at_own_minimum(i, t_sync)) continue;
+    if (at_own_minimum(traj, i, t_sync)) continue;
     if (!step2(i, t_sync, traj.profiles[i])) {
       set_reason(reason, "no profile of the synchronized duration", i);
       return Result::error_synchronization;
